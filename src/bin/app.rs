@@ -1,0 +1,9 @@
+//! The web app's entry point (built by Trunk for wasm32).
+#[cfg(not(target_arch = "wasm32"))]
+fn main() {
+    eprintln!("the DamperLab page runs in a browser: build it with `trunk build` (see README)");
+    std::process::exit(2);
+}
+
+#[cfg(target_arch = "wasm32")]
+fn main() {}

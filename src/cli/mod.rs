@@ -1,0 +1,850 @@
+//! The `damperlab` command line: `check`, `modes`, `frf`, `periodic`, `matrices` and
+//! `design-damper` on model files, with human-readable tables or `--json` (documented in
+//! `docs/cli.md`).
+//!
+//! Exit codes: 0 success, 1 invalid model, 2 usage error (including an unreadable file),
+//! 3 an analysis that cannot be done. Messages go to stderr, results to stdout.
+
+mod output;
+
+use std::io::Write;
+use std::path::PathBuf;
+
+use clap::{Args, Parser, Subcommand};
+use serde_json::{Value, json};
+
+use crate::model::{Axis, InertiaSource, Model, ModelFile, Probe};
+use crate::solver::{
+    self, Analysis, DamperRequest, Method, Quantity, SolveError, Target, Tuning, add_damper,
+    design_damper, periodic_response,
+};
+use output::{JsonMap, Table, complex_json, fmt_num};
+
+/// Exit code: success.
+pub const EXIT_OK: i32 = 0;
+/// Exit code: the model file is invalid.
+pub const EXIT_INVALID_MODEL: i32 = 1;
+/// Exit code: the command line is wrong or a file cannot be read or written.
+pub const EXIT_USAGE: i32 = 2;
+/// Exit code: the analysis cannot be done for this model.
+pub const EXIT_ANALYSIS: i32 = 3;
+
+#[derive(Parser, Debug)]
+#[command(
+    name = "damperlab",
+    version,
+    about = "Vibration of planar multi-body spring–mass models and dynamic-damper design",
+    after_help = "Models are JSON files (format damperlab-model, version 1); see docs/model-format.md.\nExit codes: 0 ok, 1 invalid model, 2 usage error, 3 analysis not possible."
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+enum Command {
+    /// Validate a model and summarise it.
+    Check(FileArgs),
+    /// Natural frequencies, damping and mode shapes.
+    Modes(FileArgs),
+    /// Frequency response to the model's harmonic loads.
+    Frf(FrfArgs),
+    /// Response to the model's periodic loads over one period.
+    Periodic(PeriodicArgs),
+    /// The matrices M, A, G, K = AᵀGA and C with DOF names.
+    Matrices(FileArgs),
+    /// Size a dynamic damper for a mode or an excitation frequency.
+    #[command(name = "design-damper")]
+    DesignDamper(DamperArgs),
+}
+
+#[derive(Args, Debug)]
+struct FileArgs {
+    /// The model file (JSON).
+    file: PathBuf,
+    /// Machine-readable output.
+    #[arg(long)]
+    json: bool,
+}
+
+#[derive(Args, Debug)]
+struct FrfArgs {
+    #[command(flatten)]
+    file: FileArgs,
+    /// Lowest frequency of the sweep (Hz); default from the model.
+    #[arg(long = "from", value_name = "HZ")]
+    from_hz: Option<f64>,
+    /// Highest frequency of the sweep (Hz).
+    #[arg(long = "to", value_name = "HZ")]
+    to_hz: Option<f64>,
+    /// Number of evenly spaced frequencies (before refinement around resonances).
+    #[arg(long)]
+    points: Option<u64>,
+    /// Exactly these frequencies, comma-separated (Hz), with no refinement.
+    #[arg(long, value_name = "HZ,HZ,…", value_delimiter = ',', conflicts_with_all = ["from_hz", "to_hz", "points"])]
+    at: Option<Vec<f64>>,
+    /// An output `BODY@X,Y:AXIS` (or `BODY:AXIS` at the centre); repeat for several. Default: every DOF.
+    #[arg(long = "output", value_name = "BODY@X,Y:AXIS")]
+    outputs: Vec<String>,
+    /// disp, vel or acc.
+    #[arg(long, default_value = "disp")]
+    quantity: String,
+    /// auto, modal or direct.
+    #[arg(long, default_value = "auto")]
+    method: String,
+}
+
+#[derive(Args, Debug)]
+struct PeriodicArgs {
+    #[command(flatten)]
+    file: FileArgs,
+    /// Samples over one period.
+    #[arg(long, default_value_t = 64)]
+    samples: usize,
+}
+
+#[derive(Args, Debug)]
+struct DamperArgs {
+    #[command(flatten)]
+    file: FileArgs,
+    /// The body the damper is mounted on.
+    #[arg(long)]
+    body: String,
+    /// Mounting point X,Y (m, global).
+    #[arg(long, value_name = "X,Y", allow_hyphen_values = true)]
+    at: String,
+    /// Direction the damper acts along (degrees from global x).
+    #[arg(long = "direction-deg", allow_negative_numbers = true)]
+    direction_deg: f64,
+    /// Target mode number (1 = lowest).
+    #[arg(
+        long,
+        conflicts_with = "target_hz",
+        required_unless_present = "target_hz"
+    )]
+    mode: Option<usize>,
+    /// Target excitation frequency (Hz); the nearest mode supplies the modal mass.
+    #[arg(long = "target-hz")]
+    target_hz: Option<f64>,
+    /// Damper mass over the effective modal mass.
+    #[arg(long = "mass-ratio", default_value_t = solver::damper::DEFAULT_MASS_RATIO)]
+    mass_ratio: f64,
+    /// paper (k = m ω², no damping) or den-hartog (optimal damped absorber).
+    #[arg(long, default_value = "paper")]
+    tuning: String,
+    /// Write the model with the damper added to this file.
+    #[arg(long, value_name = "OUT.json")]
+    write: Option<PathBuf>,
+}
+
+/// A failure: the message for stderr and the exit code.
+struct Failure {
+    code: i32,
+    message: String,
+}
+
+impl Failure {
+    fn usage(message: impl Into<String>) -> Failure {
+        Failure {
+            code: EXIT_USAGE,
+            message: message.into(),
+        }
+    }
+}
+
+impl From<SolveError> for Failure {
+    fn from(e: SolveError) -> Failure {
+        Failure {
+            code: EXIT_ANALYSIS,
+            message: format!("cannot analyse: {e}"),
+        }
+    }
+}
+
+/// Runs the command line with the process's arguments; returns the exit code.
+pub fn main() -> i32 {
+    let stdout = std::io::stdout();
+    let mut out = stdout.lock();
+    run(std::env::args_os(), &mut out)
+}
+
+/// Runs the command line with `args` (the first is the program name), writing results to `out`.
+pub fn run<I, T>(args: I, out: &mut dyn Write) -> i32
+where
+    I: IntoIterator<Item = T>,
+    T: Into<std::ffi::OsString> + Clone,
+{
+    let cli = match Cli::try_parse_from(args) {
+        Ok(cli) => cli,
+        Err(e) => {
+            let code = if e.use_stderr() { EXIT_USAGE } else { EXIT_OK };
+            if code == EXIT_OK {
+                let _ = write!(out, "{e}");
+            } else {
+                eprint!("{e}");
+            }
+            return code;
+        }
+    };
+    let result = match &cli.command {
+        Command::Check(a) => check(a),
+        Command::Modes(a) => modes(a),
+        Command::Frf(a) => frf(a),
+        Command::Periodic(a) => periodic(a),
+        Command::Matrices(a) => matrices(a),
+        Command::DesignDamper(a) => damper(a),
+    };
+    match result {
+        Ok(text) => {
+            if out.write_all(text.as_bytes()).is_err() {
+                return EXIT_USAGE;
+            }
+            EXIT_OK
+        }
+        Err(f) => {
+            eprintln!("damperlab: {}", f.message);
+            f.code
+        }
+    }
+}
+
+fn load(args: &FileArgs) -> Result<(ModelFile, Model), Failure> {
+    let path = &args.file;
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| Failure::usage(format!("cannot read {}: {e}", path.display())))?;
+    Model::from_json(&text).map_err(|e| Failure {
+        code: EXIT_INVALID_MODEL,
+        message: format!("{} is not a valid model:\n{e}", path.display()),
+    })
+}
+
+fn to_json(value: &impl serde::Serialize) -> String {
+    serde_json::to_string_pretty(value).expect("plain data serializes") + "\n"
+}
+
+fn inertia_note(source: InertiaSource) -> &'static str {
+    match source {
+        InertiaSource::Given => "given",
+        InertiaSource::Rect => "from rect: m(a²+b²)/12",
+        InertiaSource::Circle => "from circle: m r²/2",
+        InertiaSource::Unused => "not used (cannot rotate)",
+    }
+}
+
+fn check(args: &FileArgs) -> Result<String, Failure> {
+    let (file, model) = load(args)?;
+    let analysis = Analysis::new(&model)?;
+    let dofs = analysis.assembly.dofs.names();
+    let damping = if model.has_dashpots() {
+        "dashpots (non-proportional)"
+    } else {
+        "Rayleigh (proportional)"
+    };
+    if args.json {
+        let bodies: Vec<Value> = model
+            .bodies
+            .iter()
+            .map(|b| {
+                json!({
+                    "id": b.id,
+                    "mass": b.mass,
+                    "inertia": b.inertia,
+                    "inertia_source": match b.inertia_source {
+                        InertiaSource::Given => "given",
+                        InertiaSource::Rect => "rect",
+                        InertiaSource::Circle => "circle",
+                        InertiaSource::Unused => "unused",
+                    },
+                    "dofs": b.free_axes().map(Axis::name).collect::<Vec<_>>(),
+                })
+            })
+            .collect();
+        return Ok(to_json(&json!({
+            "valid": true,
+            "name": file.name,
+            "dofs": dofs,
+            "bodies": bodies,
+            "springs": model.springs.len(),
+            "dampers": model.dampers.len(),
+            "loads": model.loads.len(),
+            "proportional_damping": !model.has_dashpots(),
+            "rigid_body_modes": analysis.modes.rigid_count(),
+        })));
+    }
+    let mut text = format!(
+        "{}: valid model \"{}\"\n{} bodies, {} springs, {} dampers, {} loads; {} DOF; damping: {damping}\n",
+        args.file.display(),
+        file.name.as_deref().unwrap_or(""),
+        model.bodies.len(),
+        model.springs.len(),
+        model.dampers.len(),
+        model.loads.len(),
+        dofs.len(),
+    );
+    let mut table = Table::new(&["body", "mass (kg)", "inertia (kg·m²)", "", "DOFs"]);
+    for b in &model.bodies {
+        table.row(vec![
+            b.id.clone(),
+            fmt_num(b.mass),
+            fmt_num(b.inertia),
+            inertia_note(b.inertia_source).to_owned(),
+            b.free_axes().map(Axis::name).collect::<Vec<_>>().join(" "),
+        ]);
+    }
+    text += &table.render();
+    let rigid = analysis.modes.rigid_count();
+    if rigid > 0 {
+        text += &format!(
+            "note: {rigid} rigid-body mode(s): the model is not held by springs in every direction\n"
+        );
+    }
+    Ok(text)
+}
+
+fn modes(args: &FileArgs) -> Result<String, Failure> {
+    let (_, model) = load(args)?;
+    let analysis = Analysis::new(&model)?;
+    let modes = &analysis.modes;
+    let dofs = analysis.assembly.dofs.names();
+    if args.json {
+        let list: Vec<Value> = (0..modes.len())
+            .map(|i| {
+                let d = modes.damping[i];
+                json!({
+                    "index": i + 1,
+                    "frequency_hz": modes.frequency_hz(i),
+                    "omega_rad_s": modes.omega[i],
+                    "rigid_body": modes.rigid[i],
+                    "damping_ratio": d.ratio,
+                    "damped_frequency_hz": d.damped_omega.map(|w| w / std::f64::consts::TAU),
+                    "overdamped": d.overdamped,
+                    "modal_damping": modes.modal_damping[i],
+                    "description": describe_mode(&analysis, &model, i),
+                    "shape": modes.shape(i).iter().copied().collect::<Vec<f64>>(),
+                })
+            })
+            .collect();
+        return Ok(to_json(&json!({
+            "dofs": dofs,
+            "proportional_damping": modes.proportional,
+            "rigid_body_modes": modes.rigid_count(),
+            "modes": list,
+        })));
+    }
+    let mut table = Table::new(&["mode", "f (Hz)", "ω (rad/s)", "ζ", "f_d (Hz)", "motion"]);
+    for i in 0..modes.len() {
+        let d = modes.damping[i];
+        table.row(vec![
+            format!("{}", i + 1),
+            if modes.rigid[i] {
+                "0 (rigid)".to_owned()
+            } else {
+                fmt_num(modes.frequency_hz(i))
+            },
+            fmt_num(modes.omega[i]),
+            match (d.ratio, d.overdamped) {
+                (Some(z), _) => fmt_num(z),
+                (None, true) => "overdamped".to_owned(),
+                (None, false) => "—".to_owned(),
+            },
+            d.damped_omega
+                .map(|w| fmt_num(w / std::f64::consts::TAU))
+                .unwrap_or_else(|| "—".to_owned()),
+            describe_mode(&analysis, &model, i),
+        ]);
+    }
+    let mut text = table.render();
+    text += &format!(
+        "\nmode shapes (mass-normalised, largest component positive):\n{}",
+        output::matrix_table(
+            &dofs,
+            &(1..=modes.len())
+                .map(|i| format!("φ{i}"))
+                .collect::<Vec<_>>(),
+            &modes.shapes
+        )
+    );
+    if modes.rigid_count() > 0 {
+        text += &format!("{} rigid-body mode(s)\n", modes.rigid_count());
+    }
+    Ok(text)
+}
+
+/// A few words on a mode's dominant motion, such as "block y" or "tmd x + block rz".
+pub fn describe_mode(analysis: &Analysis, _model: &Model, i: usize) -> String {
+    solver::modes::describe(&analysis.assembly, &analysis.modes, i)
+}
+
+/// Parses `X,Y` into a finite point.
+fn parse_point(text: &str) -> Option<[f64; 2]> {
+    let (x, y) = text.split_once(',')?;
+    let (x, y): (f64, f64) = (x.trim().parse().ok()?, y.trim().parse().ok()?);
+    (x.is_finite() && y.is_finite()).then_some([x, y])
+}
+
+/// Parses `BODY@X,Y:AXIS` or `BODY:AXIS`.
+fn parse_output(model: &Model, spec: &str) -> Result<Probe, Failure> {
+    let bad = || {
+        Failure::usage(format!(
+            "--output {spec:?}: expected BODY@X,Y:AXIS (e.g. block@0,0.1:y) or BODY:AXIS, with AXIS x, y or rz"
+        ))
+    };
+    let (left, axis) = spec.rsplit_once(':').ok_or_else(bad)?;
+    let axis = Axis::parse(axis).ok_or_else(bad)?;
+    let (body, at) = match left.split_once('@') {
+        Some((body, point)) => (body, Some(parse_point(point).ok_or_else(bad)?)),
+        None => (left, None),
+    };
+    let index = model.body_index(body).ok_or_else(|| {
+        Failure::usage(format!("--output {spec:?}: body \"{body}\" does not exist"))
+    })?;
+    let at = at.unwrap_or(model.bodies[index].centre);
+    Ok(Probe {
+        body: index,
+        at,
+        axis,
+        label: spec.to_owned(),
+    })
+}
+
+fn frf(args: &FrfArgs) -> Result<String, Failure> {
+    let (_, mut model) = load(&args.file)?;
+    let quantity = Quantity::parse(&args.quantity).ok_or_else(|| {
+        Failure::usage(format!(
+            "--quantity {:?}: expected disp, vel or acc",
+            args.quantity
+        ))
+    })?;
+    let method = Method::parse(&args.method).ok_or_else(|| {
+        Failure::usage(format!(
+            "--method {:?}: expected auto, modal or direct",
+            args.method
+        ))
+    })?;
+    if let Some(f) = args.from_hz {
+        model.sweep.f_min_hz = f;
+    }
+    if let Some(f) = args.to_hz {
+        model.sweep.f_max_hz = f;
+    }
+    if let Some(p) = args.points {
+        if !(2..=crate::model::check::MAX_POINTS).contains(&p) {
+            return Err(Failure::usage(format!(
+                "--points must be between 2 and {}",
+                crate::model::check::MAX_POINTS
+            )));
+        }
+        model.sweep.points = p as usize;
+    }
+    let s = model.sweep;
+    if !(s.f_min_hz.is_finite()
+        && s.f_max_hz.is_finite()
+        && s.f_min_hz >= 0.0
+        && s.f_max_hz > s.f_min_hz)
+    {
+        return Err(Failure::usage(format!(
+            "the sweep must satisfy 0 ≤ from < to, got {} to {} Hz",
+            s.f_min_hz, s.f_max_hz
+        )));
+    }
+    if s.spacing == crate::model::Spacing::Log && s.f_min_hz <= 0.0 {
+        return Err(Failure::usage("a log-spaced sweep needs --from > 0"));
+    }
+    let analysis = Analysis::new(&model)?;
+    let probes: Vec<Probe> = args
+        .outputs
+        .iter()
+        .map(|o| parse_output(&model, o))
+        .collect::<Result<_, _>>()?;
+    let (names, rows): (Vec<String>, Option<nalgebra::DMatrix<f64>>) = if probes.is_empty() {
+        (analysis.assembly.dofs.names(), None)
+    } else {
+        (
+            probes.iter().map(|p| p.label.clone()).collect(),
+            Some(analysis.assembly.probe_matrix(&model, &probes)),
+        )
+    };
+    let rotation: Vec<bool> = if probes.is_empty() {
+        analysis
+            .assembly
+            .dofs
+            .dofs
+            .iter()
+            .map(|d| d.axis == Axis::Rz)
+            .collect()
+    } else {
+        probes.iter().map(|p| p.axis == Axis::Rz).collect()
+    };
+    let response = match &args.at {
+        Some(list) => {
+            if list.iter().any(|f| !f.is_finite() || *f < 0.0) {
+                return Err(Failure::usage(
+                    "--at: frequencies must be finite and ≥ 0 Hz",
+                ));
+            }
+            if list.len() as u64 > crate::model::check::MAX_POINTS {
+                return Err(Failure::usage("--at: too many frequencies"));
+            }
+            analysis.response_at(&model, rows.as_ref(), list, quantity, method)
+        }
+        None => analysis.sweep(&model, rows.as_ref(), quantity, method),
+    };
+    if args.file.json {
+        let mut responses = JsonMap::default();
+        let mut units = JsonMap::default();
+        for (k, name) in names.iter().enumerate() {
+            let values: Vec<Value> = response.values[k]
+                .iter()
+                .map(|v| v.map(complex_json).unwrap_or(Value::Null))
+                .collect();
+            responses.push(name.clone(), Value::Array(values));
+            units.push(name.clone(), Value::from(quantity.unit(rotation[k])));
+        }
+        let doc = json!({
+            "quantity": quantity.name(),
+            "method": response.method.name(),
+            "convention": "x(t) = Re(X e^{iωt}); rotations in rad; null = undamped resonance (unbounded)",
+            "frequencies_hz": response.frequencies_hz,
+            "units": units.into_value(),
+            "responses": responses.into_value(),
+        });
+        return Ok(to_json(&doc));
+    }
+    let mut header = vec!["f (Hz)".to_owned()];
+    for (k, name) in names.iter().enumerate() {
+        header.push(format!("|{name}| ({})", quantity.unit(rotation[k])));
+        header.push(format!("∠{name} (°)"));
+    }
+    let mut table = Table::with_header(header);
+    for (col, f) in response.frequencies_hz.iter().enumerate() {
+        let mut row = vec![fmt_num(*f)];
+        for values in &response.values {
+            match values[col] {
+                Some(v) => {
+                    row.push(fmt_num(v.norm()));
+                    row.push(format!("{:.1}", v.arg().to_degrees()));
+                }
+                None => {
+                    row.push("resonance".to_owned());
+                    row.push("—".to_owned());
+                }
+            }
+        }
+        table.row(row);
+    }
+    Ok(format!(
+        "{} response, method {}, x(t) = Re(X e^(iωt))\n{}",
+        match quantity {
+            Quantity::Displacement => "displacement",
+            Quantity::Velocity => "velocity",
+            Quantity::Acceleration => "acceleration",
+        },
+        response.method.name(),
+        table.render()
+    ))
+}
+
+fn periodic(args: &PeriodicArgs) -> Result<String, Failure> {
+    let (_, model) = load(&args.file)?;
+    if !(2..=100_000).contains(&args.samples) {
+        return Err(Failure::usage("--samples must be between 2 and 100000"));
+    }
+    let analysis = Analysis::new(&model)?;
+    let p = periodic_response(&model, &analysis.assembly, &analysis.modes, args.samples)?;
+    let dofs = analysis.assembly.dofs.names();
+    if args.file.json {
+        let mut static_part = JsonMap::default();
+        let mut series = JsonMap::default();
+        for (k, name) in dofs.iter().enumerate() {
+            static_part.push(name.clone(), Value::from(p.static_part[k]));
+            series.push(
+                name.clone(),
+                p.samples[k]
+                    .as_ref()
+                    .map(|s| json!(s))
+                    .unwrap_or(Value::Null),
+            );
+        }
+        let harmonics: Vec<Value> = p
+            .harmonics
+            .iter()
+            .map(|h| {
+                let mut x = JsonMap::default();
+                for (k, name) in dofs.iter().enumerate() {
+                    x.push(name.clone(), h.x[k].map(complex_json).unwrap_or(Value::Null));
+                }
+                json!({"order": h.order, "frequency_hz": h.frequency_hz, "response": x.into_value()})
+            })
+            .collect();
+        let near: Vec<Value> = p
+            .near_resonance
+            .iter()
+            .map(|n| json!({"order": n.order, "frequency_hz": n.frequency_hz, "mode": n.mode, "mode_frequency_hz": n.mode_frequency_hz}))
+            .collect();
+        return Ok(to_json(&json!({
+            "base_hz": p.base_hz,
+            "dofs": dofs,
+            "static": static_part.into_value(),
+            "harmonics": harmonics,
+            "near_resonance": near,
+            "times_s": p.times,
+            "samples": series.into_value(),
+        })));
+    }
+    let mut text = format!(
+        "periodic load, base frequency {} Hz (period {} s)\n\n",
+        fmt_num(p.base_hz),
+        fmt_num(1.0 / p.base_hz)
+    );
+    let mut header = vec!["DOF".to_owned(), "static".to_owned()];
+    for h in &p.harmonics {
+        header.push(format!("|X{}| @ {} Hz", h.order, fmt_num(h.frequency_hz)));
+        header.push(format!("∠X{} (°)", h.order));
+    }
+    header.push("min".to_owned());
+    header.push("max".to_owned());
+    let mut table = Table::with_header(header);
+    for (k, name) in dofs.iter().enumerate() {
+        let mut row = vec![name.clone(), fmt_num(p.static_part[k])];
+        for h in &p.harmonics {
+            match h.x[k] {
+                Some(v) => {
+                    row.push(fmt_num(v.norm()));
+                    row.push(format!("{:.1}", v.arg().to_degrees()));
+                }
+                None => {
+                    row.push("resonance".to_owned());
+                    row.push("—".to_owned());
+                }
+            }
+        }
+        match &p.samples[k] {
+            Some(s) => {
+                row.push(fmt_num(s.iter().copied().fold(f64::INFINITY, f64::min)));
+                row.push(fmt_num(s.iter().copied().fold(f64::NEG_INFINITY, f64::max)));
+            }
+            None => {
+                row.push("unbounded".to_owned());
+                row.push("unbounded".to_owned());
+            }
+        }
+        table.row(row);
+    }
+    text += &table.render();
+    if p.near_resonance.is_empty() {
+        text += "\nno harmonic lies within ±5 % of a natural frequency\n";
+    }
+    for n in &p.near_resonance {
+        text += &format!(
+            "\nwarning: order {} at {} Hz is within ±5 % of mode {} ({} Hz): it excites that mode strongly\n",
+            n.order,
+            fmt_num(n.frequency_hz),
+            n.mode,
+            fmt_num(n.mode_frequency_hz)
+        );
+    }
+    text += "\nunits: m for translations, rad for rotations; x(t) sampled over one period with --json\n";
+    Ok(text)
+}
+
+fn matrices(args: &FileArgs) -> Result<String, Failure> {
+    let (_, model) = load(args)?;
+    let asm = solver::Assembly::new(&model);
+    let dofs = asm.dofs.names();
+    let n = asm.len();
+    let (a, g) = solver::Assembly::adjacency(&asm.spring_rows, n);
+    let (a_d, g_d) = solver::Assembly::adjacency(&asm.damper_rows, n);
+    let rows_of = |links: &[crate::model::Link]| -> Vec<String> {
+        links
+            .iter()
+            .flat_map(|l| {
+                let (x, y) = if l.values[1] == 0.0 && l.values[2] == 0.0 && l.angle != 0.0 {
+                    ("axial", "y")
+                } else {
+                    ("x", "y")
+                };
+                [
+                    format!("{}.{x}", l.id),
+                    format!("{}.{y}", l.id),
+                    format!("{}.r", l.id),
+                ]
+            })
+            .collect()
+    };
+    let spring_rows = rows_of(&model.springs);
+    let damper_rows = rows_of(&model.dampers);
+    let m = asm.mass_matrix();
+    if args.json {
+        let mat = |x: &nalgebra::DMatrix<f64>| -> Value {
+            Value::Array(
+                (0..x.nrows())
+                    .map(|i| json!(x.row(i).iter().copied().collect::<Vec<f64>>()))
+                    .collect(),
+            )
+        };
+        return Ok(to_json(&json!({
+            "dofs": dofs,
+            "M": mat(&m),
+            "A": {"rows": spring_rows, "matrix": mat(&a)},
+            "G": g.iter().copied().collect::<Vec<f64>>(),
+            "K": mat(&asm.stiffness),
+            "A_d": {"rows": damper_rows, "matrix": mat(&a_d)},
+            "G_d": g_d.iter().copied().collect::<Vec<f64>>(),
+            "C": mat(&asm.damping),
+            "rayleigh": {"alpha": asm.alpha, "beta": asm.beta},
+            "convention": "K = Aᵀ diag(G) A; C = αM + βK + A_dᵀ diag(G_d) A_d; three rows per link (its x, y and rotation)",
+        })));
+    }
+    let mut text = String::new();
+    text += &format!("DOFs: {}\n\nM (mass matrix, diagonal)\n", dofs.join(", "));
+    text += &output::matrix_table(&dofs, &dofs, &m);
+    if a.nrows() > 0 {
+        text += "\nA (adjacency: link deformations per DOF; three rows per spring)\n";
+        text += &output::matrix_table(&spring_rows, &dofs, &a);
+        text += "\nG (spring stiffnesses, the diagonal)\n";
+        text += &output::matrix_table(
+            &spring_rows,
+            &["G".to_owned()],
+            &nalgebra::DMatrix::from_column_slice(g.len(), 1, g.as_slice()),
+        );
+    }
+    text += "\nK = AᵀGA (stiffness matrix)\n";
+    text += &output::matrix_table(&dofs, &dofs, &asm.stiffness);
+    if a_d.nrows() > 0 {
+        text += "\nA_d (dashpot adjacency)\n";
+        text += &output::matrix_table(&damper_rows, &dofs, &a_d);
+    }
+    text += &format!(
+        "\nC = αM + βK + A_dᵀG_dA_d (α = {}, β = {})\n",
+        fmt_num(asm.alpha),
+        fmt_num(asm.beta)
+    );
+    text += &output::matrix_table(&dofs, &dofs, &asm.damping);
+    Ok(text)
+}
+
+fn damper(args: &DamperArgs) -> Result<String, Failure> {
+    let (file, model) = load(&args.file)?;
+    let tuning = Tuning::parse(&args.tuning).ok_or_else(|| {
+        Failure::usage(format!(
+            "--tuning {:?}: expected paper or den-hartog",
+            args.tuning
+        ))
+    })?;
+    let body = model
+        .body_index(&args.body)
+        .ok_or_else(|| Failure::usage(format!("--body: body \"{}\" does not exist", args.body)))?;
+    let [x, y] = parse_point(&args.at).ok_or_else(|| {
+        Failure::usage(format!(
+            "--at {:?}: expected X,Y in metres, e.g. 0,0.1",
+            args.at
+        ))
+    })?;
+    let target = match (args.mode, args.target_hz) {
+        (Some(n), _) => Target::Mode(n),
+        (None, Some(f)) => Target::FrequencyHz(f),
+        (None, None) => return Err(Failure::usage("give --mode N or --target-hz F")),
+    };
+    let request = DamperRequest {
+        body,
+        at: [x, y],
+        direction_deg: args.direction_deg,
+        target,
+        mass_ratio: args.mass_ratio,
+    };
+    let analysis = Analysis::new(&model)?;
+    let design = design_damper(
+        &model,
+        &analysis.assembly,
+        &analysis.modes,
+        &request,
+        tuning,
+    )?;
+    if let Some(path) = &args.write {
+        let (new_file, _) = add_damper(&file, &model, &request, &design);
+        // The result must itself be a valid model; anything else is a bug worth reporting.
+        Model::check(&new_file).map_err(|e| Failure {
+            code: EXIT_ANALYSIS,
+            message: format!("the damped model is invalid: {e}"),
+        })?;
+        std::fs::write(path, new_file.to_json())
+            .map_err(|e| Failure::usage(format!("cannot write {}: {e}", path.display())))?;
+    }
+    if args.file.json {
+        return Ok(to_json(&json!({
+            "tuning": design.tuning.name(),
+            "mode": design.mode,
+            "mode_frequency_hz": design.mode_frequency_hz,
+            "target_frequency_hz": design.target_frequency_hz,
+            "participation": design.participation,
+            "modal_mass_kg": design.modal_mass,
+            "mass_ratio": design.mass_ratio,
+            "mass_kg": design.mass,
+            "stiffness_n_per_m": design.stiffness,
+            "damping_n_s_per_m": design.damping,
+            "tuned_frequency_hz": design.tuned_frequency_hz,
+            "zeta": design.zeta,
+            "written": args.write.as_ref().map(|p| p.display().to_string()),
+        })));
+    }
+    let mut text = format!(
+        "dynamic damper on \"{}\" at ({}, {}) along {}°, tuning: {}\n",
+        args.body,
+        fmt_num(x),
+        fmt_num(y),
+        fmt_num(args.direction_deg),
+        match tuning {
+            Tuning::Paper => "paper's rule (k = m ω², no dashpot)",
+            Tuning::DenHartog => "Den Hartog's optimum",
+        }
+    );
+    let mut t = Table::new(&["quantity", "value", "unit"]);
+    t.row(vec![
+        "target mode".into(),
+        format!("{} ({} Hz)", design.mode, fmt_num(design.mode_frequency_hz)),
+        "".into(),
+    ]);
+    t.row(vec![
+        "tuned against".into(),
+        fmt_num(design.target_frequency_hz),
+        "Hz".into(),
+    ]);
+    t.row(vec![
+        "effective modal mass M_eff".into(),
+        fmt_num(design.modal_mass),
+        "kg".into(),
+    ]);
+    t.row(vec![
+        "mass ratio μ".into(),
+        fmt_num(design.mass_ratio),
+        "".into(),
+    ]);
+    t.row(vec![
+        "damper mass m_d = μ M_eff".into(),
+        fmt_num(design.mass),
+        "kg".into(),
+    ]);
+    t.row(vec![
+        "damper frequency f_d".into(),
+        fmt_num(design.tuned_frequency_hz),
+        "Hz".into(),
+    ]);
+    t.row(vec![
+        "spring k_d = m_d (2π f_d)²".into(),
+        fmt_num(design.stiffness),
+        "N/m".into(),
+    ]);
+    if let Some(z) = design.zeta {
+        t.row(vec!["ζ = sqrt(3μ/(8(1+μ)³))".into(), fmt_num(z), "".into()]);
+    }
+    t.row(vec![
+        "dashpot c_d".into(),
+        fmt_num(design.damping),
+        "N·s/m".into(),
+    ]);
+    text += &t.render();
+    if let Some(path) = &args.write {
+        text += &format!("wrote the model with the damper to {}\n", path.display());
+    }
+    Ok(text)
+}

@@ -1,0 +1,351 @@
+//! Dynamic-damper (tuned-mass-damper) design (physics.md § 8).
+//!
+//! The main system seen by a damper at point P of body j acting along the unit direction
+//! `n = (cos ψ, sin ψ)` is, for the target mode i, a single mass of the effective modal mass
+//! `M_eff = 1 / (nᵀ T_j(P) φ_i,j)²` (φ mass-normalised) on a spring of frequency ω_i.
+//! The damper mass is `m_d = μ M_eff`. Two tunings:
+//! - the paper's rule: the damper's own frequency equals the unwanted excitation frequency
+//!   ω_t, `k_d = m_d ω_t²`, no dashpot — the main mass then stands still at ω_t, with two new
+//!   resonances either side;
+//! - Den Hartog's optimum for a damped absorber: `ω_d = ω_i / (1 + μ)`,
+//!   `c_d = 2 ζ m_d ω_i` with `ζ = sqrt(3μ / (8 (1 + μ)³))`, which makes the two peaks of the
+//!   main mass nearly equal and as low as a damper of that mass can make them.
+//!
+//! [`add_damper`] puts the designed damper into a model file: a body guided along n (so it
+//! adds one DOF and no rigid-body mode), a coil spring along n from P to it, and for Den
+//! Hartog a coil dashpot beside the spring.
+
+use std::f64::consts::TAU;
+
+use super::assemble::Assembly;
+use super::error::SolveError;
+use super::modes::Modes;
+use crate::model::{
+    Axis, BodyFile, DamperFile, LinkKind, Model, ModelFile, OutputFile, Shape, SpringFile,
+};
+
+/// What the damper should cancel.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Target {
+    /// A mode, numbered from 1 in ascending frequency.
+    Mode(usize),
+    /// An excitation frequency (Hz); the nearest elastic mode supplies the modal mass.
+    FrequencyHz(f64),
+}
+
+/// How the damper is tuned.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Tuning {
+    /// `k = m ω_t²`, no damping (the paper's rule).
+    Paper,
+    /// Den Hartog's optimum with a dashpot.
+    DenHartog,
+}
+
+impl Tuning {
+    pub fn name(self) -> &'static str {
+        match self {
+            Tuning::Paper => "paper",
+            Tuning::DenHartog => "den-hartog",
+        }
+    }
+
+    pub fn parse(s: &str) -> Option<Tuning> {
+        match s {
+            "paper" => Some(Tuning::Paper),
+            "den-hartog" => Some(Tuning::DenHartog),
+            _ => None,
+        }
+    }
+}
+
+/// Where and for what a damper is wanted.
+#[derive(Clone, Debug, PartialEq)]
+pub struct DamperRequest {
+    /// The body it is mounted on.
+    pub body: usize,
+    /// Mounting point, global (m).
+    pub at: [f64; 2],
+    /// Direction it acts along, from global x (degrees).
+    pub direction_deg: f64,
+    pub target: Target,
+    /// Damper mass over the effective modal mass (the paper's rule of thumb: 0.04–0.05).
+    pub mass_ratio: f64,
+}
+
+/// The default mass ratio μ.
+pub const DEFAULT_MASS_RATIO: f64 = 0.05;
+
+/// A designed damper and the quantities it came from.
+#[derive(Clone, Debug, PartialEq)]
+pub struct DamperDesign {
+    pub tuning: Tuning,
+    /// The target mode, numbered from 1.
+    pub mode: usize,
+    pub mode_frequency_hz: f64,
+    /// The frequency the damper is tuned against (Hz): the excitation frequency for the
+    /// paper's rule, the mode's natural frequency for Den Hartog.
+    pub target_frequency_hz: f64,
+    /// `nᵀ T_j(P) φ_i,j`: how far the mounting point moves along n in the mass-normalised mode (kg^-½).
+    pub participation: f64,
+    /// Effective modal mass at the point and direction (kg).
+    pub modal_mass: f64,
+    pub mass_ratio: f64,
+    /// Damper mass (kg).
+    pub mass: f64,
+    /// Damper spring stiffness (N/m).
+    pub stiffness: f64,
+    /// Damper dashpot (N·s/m); 0 for the paper's rule.
+    pub damping: f64,
+    /// The damper's own frequency `sqrt(k/m) / 2π` (Hz).
+    pub tuned_frequency_hz: f64,
+    /// Den Hartog's ζ, taken against the main mode's ω as Den Hartog does.
+    pub zeta: Option<f64>,
+}
+
+/// Den Hartog's optimal damping ratio (against the main system's frequency) for mass ratio μ.
+pub fn den_hartog_zeta(mu: f64) -> f64 {
+    (3.0 * mu / (8.0 * (1.0 + mu).powi(3))).sqrt()
+}
+
+/// Designs a damper for `request` with `tuning`.
+pub fn design_damper(
+    model: &Model,
+    asm: &Assembly,
+    modes: &Modes,
+    request: &DamperRequest,
+    tuning: Tuning,
+) -> Result<DamperDesign, SolveError> {
+    let mu = request.mass_ratio;
+    if !(mu.is_finite() && mu > 0.0 && mu <= 1.0) {
+        return Err(SolveError::Damper(format!(
+            "the mass ratio must be in (0, 1], got {mu}"
+        )));
+    }
+    if !request.direction_deg.is_finite() {
+        return Err(SolveError::Damper(
+            "the damper's direction must be a finite angle".to_owned(),
+        ));
+    }
+    let Some(body) = model.bodies.get(request.body) else {
+        return Err(SolveError::Request(format!(
+            "body number {} does not exist",
+            request.body
+        )));
+    };
+    let elastic: Vec<usize> = (0..modes.len()).filter(|&i| !modes.rigid[i]).collect();
+    let (mode, target_hz) = match request.target {
+        Target::Mode(number) => {
+            if number == 0 || number > modes.len() {
+                return Err(SolveError::Damper(format!(
+                    "mode {number} does not exist: the model has modes 1 to {}",
+                    modes.len()
+                )));
+            }
+            if modes.rigid[number - 1] {
+                return Err(SolveError::Damper(format!(
+                    "mode {number} is a rigid-body mode (0 Hz): a damper is tuned to a vibration, not a free motion"
+                )));
+            }
+            (number - 1, modes.frequency_hz(number - 1))
+        }
+        Target::FrequencyHz(f) => {
+            if !(f.is_finite() && f > 0.0) {
+                return Err(SolveError::Damper(format!(
+                    "the target frequency must be > 0 Hz, got {f}"
+                )));
+            }
+            let nearest = elastic
+                .iter()
+                .copied()
+                .min_by(|&a, &b| {
+                    (modes.frequency_hz(a) - f)
+                        .abs()
+                        .total_cmp(&(modes.frequency_hz(b) - f).abs())
+                })
+                .ok_or_else(|| {
+                    SolveError::Damper(
+                        "the model has no vibration mode (every mode is rigid)".to_owned(),
+                    )
+                })?;
+            (nearest, f)
+        }
+    };
+    let psi = request.direction_deg.to_radians();
+    let n = [psi.cos(), psi.sin()];
+    let phi = modes.shape(mode);
+    let participation: f64 = asm
+        .dofs
+        .point_map(&model.bodies, request.body, request.at)
+        .into_iter()
+        .map(|(k, t)| (n[0] * t[0] + n[1] * t[1]) * phi[k])
+        .sum();
+    let total_mass: f64 = model.bodies.iter().map(|b| b.mass).sum();
+    let modal_mass = 1.0 / (participation * participation);
+    if !modal_mass.is_finite() || modal_mass > 1e6 * total_mass {
+        return Err(SolveError::Damper(format!(
+            "mode {} ({:.4} Hz) does not move body \"{}\" at ({}, {}) along {}°: a damper there cannot act on it; choose another point or direction",
+            mode + 1,
+            modes.frequency_hz(mode),
+            body.id,
+            request.at[0],
+            request.at[1],
+            request.direction_deg
+        )));
+    }
+    let mass = mu * modal_mass;
+    let omega_i = modes.omega[mode];
+    let (target_frequency_hz, omega_d, damping, zeta) = match tuning {
+        Tuning::Paper => (target_hz, target_hz * TAU, 0.0, None),
+        Tuning::DenHartog => {
+            let zeta = den_hartog_zeta(mu);
+            (
+                modes.frequency_hz(mode),
+                omega_i / (1.0 + mu),
+                2.0 * zeta * mass * omega_i,
+                Some(zeta),
+            )
+        }
+    };
+    let stiffness = mass * omega_d * omega_d;
+    Ok(DamperDesign {
+        tuning,
+        mode: mode + 1,
+        mode_frequency_hz: modes.frequency_hz(mode),
+        target_frequency_hz,
+        participation,
+        modal_mass,
+        mass_ratio: mu,
+        mass,
+        stiffness,
+        damping,
+        tuned_frequency_hz: omega_d / TAU,
+        zeta,
+    })
+}
+
+/// A fresh id: `base`, else `base-2`, `base-3`…, not among `taken`.
+fn fresh_id<'a>(base: &str, taken: impl Iterator<Item = &'a str> + Clone) -> String {
+    let free = |id: &str| !taken.clone().any(|t| t == id);
+    if free(base) {
+        return base.to_owned();
+    }
+    (2..)
+        .map(|k| format!("{base}-{k}"))
+        .find(|id| free(id))
+        .expect("unbounded search")
+}
+
+/// The model file with the designed damper added: a body guided along the damper's direction,
+/// a coil spring from the mounting point to it, a coil dashpot when the design has damping,
+/// and an output on the damper mass. Returns the new file and the damper body's id.
+pub fn add_damper(
+    file: &ModelFile,
+    model: &Model,
+    request: &DamperRequest,
+    design: &DamperDesign,
+) -> (ModelFile, String) {
+    let host = &model.bodies[request.body];
+    let psi = request.direction_deg.to_radians();
+    let n = [psi.cos(), psi.sin()];
+    // Size the damper body's drawing after its host, and hang it one size beyond the mount.
+    let host_size = match file.bodies.get(request.body).and_then(|b| b.shape) {
+        Some(Shape::Rect([w, h])) => w.max(h),
+        Some(Shape::Circle(r)) => 2.0 * r,
+        None => 0.25,
+    };
+    let side = 0.2 * host_size;
+    let offset = 1.25 * side;
+    let centre = [request.at[0] + offset * n[0], request.at[1] + offset * n[1]];
+    let centre = centre.map(|c| (c * 1e9).round() / 1e9);
+
+    // A guide along n: plain x or y when n is a global axis, else x turned by ψ.
+    let degrees = request.direction_deg.rem_euclid(180.0);
+    let (guide, guide_angle_deg) = if degrees == 0.0 {
+        (Axis::X, None)
+    } else if degrees == 90.0 {
+        (Axis::Y, None)
+    } else {
+        (Axis::X, Some(request.direction_deg))
+    };
+
+    let mut out = file.clone();
+    let id = fresh_id("damper", file.bodies.iter().map(|b| b.id.as_str()));
+    out.bodies.push(BodyFile {
+        id: id.clone(),
+        mass: design.mass,
+        inertia: None,
+        position: centre,
+        shape: Some(Shape::Rect([side, 0.8 * side])),
+        guide: Some(vec![guide]),
+        guide_angle_deg,
+    });
+    let spring_id = fresh_id(
+        &format!("{id}-spring"),
+        file.springs.iter().map(|s| s.id.as_str()),
+    );
+    out.springs.push(SpringFile {
+        id: spring_id,
+        kind: LinkKind::Coil,
+        from: host.id.clone(),
+        to: id.clone(),
+        at: None,
+        angle_deg: None,
+        kx: None,
+        ky: None,
+        kr: None,
+        from_at: Some(request.at),
+        to_at: Some(centre),
+        k: Some(design.stiffness),
+    });
+    if design.damping > 0.0 {
+        let dash_id = fresh_id(
+            &format!("{id}-dashpot"),
+            file.dampers.iter().map(|d| d.id.as_str()),
+        );
+        out.dampers.push(DamperFile {
+            id: dash_id,
+            kind: LinkKind::Coil,
+            from: host.id.clone(),
+            to: id.clone(),
+            at: None,
+            angle_deg: None,
+            cx: None,
+            cy: None,
+            cr: None,
+            from_at: Some(request.at),
+            to_at: Some(centre),
+            c: Some(design.damping),
+        });
+    }
+    let axis = if n[0].abs() >= n[1].abs() {
+        Axis::X
+    } else {
+        Axis::Y
+    };
+    let analysis = out
+        .analysis
+        .get_or_insert_with(|| crate::model::AnalysisFile {
+            f_min_hz: None,
+            f_max_hz: None,
+            points: None,
+            spacing: None,
+            outputs: Vec::new(),
+        });
+    if analysis.outputs.is_empty() {
+        // Before and after: the host's motion at the mount beside the damper mass's.
+        analysis.outputs.push(OutputFile {
+            body: host.id.clone(),
+            at: Some(request.at),
+            axis,
+            label: None,
+        });
+    }
+    analysis.outputs.push(OutputFile {
+        body: id.clone(),
+        at: None,
+        axis,
+        label: None,
+    });
+    (out, id)
+}

@@ -1,0 +1,602 @@
+//! Steady-state harmonic response (physics.md § 6).
+//!
+//! For `f(t) = Re(F e^{iωt})` the response is `x(t) = Re(X e^{iωt})` with
+//! `(K − ω² M + i ω C) X = F`. Two routes give X:
+//!
+//! - **Modal** (the paper's): in mass-normalised modal coordinates `x = Φ q`,
+//!   `z_i(ω) q_i = φ_iᵀ F` with `z_i = ω_i² − ω² + i ω (α + β ω_i²)`, so
+//!   `X = Σ_i φ_i (φ_iᵀ F) / z_i`. With dashpots the modal damping matrix is
+//!   `Ĉ = diag(α + β ω_i²) + Vᵀ G_c V`, `V = A_d Φ` (one row per dashpot component), and the
+//!   modal system `(D + i ω Vᵀ G_c V) q = Φᵀ F` is solved exactly by the Sherman–Morrison–
+//!   Woodbury identity: a small r × r solve per frequency (r = dashpot components) instead of
+//!   an n × n one. At a frequency where a dashpot-coupled mode has `z_i ≈ 0` the identity loses
+//!   precision, and that one frequency is solved directly.
+//! - **Direct**: an LU solve of the complex n × n system at every frequency; any C. It is the
+//!   reference the tests hold the modal route to, and the route for models with so many
+//!   dashpots that the low-rank correction costs more than it saves.
+//!
+//! Velocity is `iωX`, acceleration `−ω²X`; a point P of body j moves by `T_j(P) X_j`.
+//!
+//! At an undamped natural frequency the response of an excited mode is unbounded. It is never
+//! returned as a number: such values are `None` (a resonance), decided per output, so that a
+//! DOF the resonant mode does not move keeps its finite value.
+
+use nalgebra::{DMatrix, DVector};
+
+use super::assemble::{Assembly, Excitation};
+use super::modes::Modes;
+use crate::model::C64;
+
+/// `|z_i| ≤ POLE_TOLERANCE · max(ω_i², ω²)`: ω is on the undamped pole of mode i. A few
+/// thousand rounding errors of the subtraction `ω_i² − ω²`, so only a true coincidence counts;
+/// a frequency a millionth off gives a large, finite, honest value.
+const POLE_TOLERANCE: f64 = 1e-12;
+/// A dashpot-coupled mode this close to its pole is solved directly (Woodbury would divide by it).
+const WOODBURY_TOLERANCE: f64 = 1e-8;
+/// Relative size below which a modal force or a mode's share of an output is zero (symmetry).
+const NEGLIGIBLE: f64 = 1e-10;
+
+/// Which response quantity.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Quantity {
+    Displacement,
+    Velocity,
+    Acceleration,
+}
+
+impl Quantity {
+    /// `(iω)^k` for displacement, velocity and acceleration.
+    pub fn factor(self, omega: f64) -> C64 {
+        match self {
+            Quantity::Displacement => C64::new(1.0, 0.0),
+            Quantity::Velocity => C64::new(0.0, omega),
+            Quantity::Acceleration => C64::new(-omega * omega, 0.0),
+        }
+    }
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Quantity::Displacement => "disp",
+            Quantity::Velocity => "vel",
+            Quantity::Acceleration => "acc",
+        }
+    }
+
+    pub fn parse(s: &str) -> Option<Quantity> {
+        match s {
+            "disp" => Some(Quantity::Displacement),
+            "vel" => Some(Quantity::Velocity),
+            "acc" => Some(Quantity::Acceleration),
+            _ => None,
+        }
+    }
+
+    /// Unit of a translation (`rotation = false`) or a rotation.
+    pub fn unit(self, rotation: bool) -> &'static str {
+        match (self, rotation) {
+            (Quantity::Displacement, false) => "m",
+            (Quantity::Velocity, false) => "m/s",
+            (Quantity::Acceleration, false) => "m/s²",
+            (Quantity::Displacement, true) => "rad",
+            (Quantity::Velocity, true) => "rad/s",
+            (Quantity::Acceleration, true) => "rad/s²",
+        }
+    }
+}
+
+/// Which route solves the harmonic equations.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Method {
+    /// Modal when the dashpots are few (or none), else direct.
+    Auto,
+    /// Modal superposition, with the exact low-rank correction for dashpots.
+    Modal,
+    /// LU solve of the full complex system at every frequency.
+    Direct,
+}
+
+impl Method {
+    pub fn name(self) -> &'static str {
+        match self {
+            Method::Auto => "auto",
+            Method::Modal => "modal",
+            Method::Direct => "direct",
+        }
+    }
+
+    pub fn parse(s: &str) -> Option<Method> {
+        match s {
+            "auto" => Some(Method::Auto),
+            "modal" => Some(Method::Modal),
+            "direct" => Some(Method::Direct),
+            _ => None,
+        }
+    }
+}
+
+/// The response of every DOF at one frequency.
+#[derive(Clone, Debug)]
+pub struct Solution {
+    /// Complex amplitude of each DOF's displacement; meaningless where a resonance acts.
+    pub x: DVector<C64>,
+    /// Undamped, excited modes exactly at their natural frequency.
+    pub resonant_modes: Vec<usize>,
+    /// The direct route found the system singular: nothing is bounded.
+    pub singular: bool,
+}
+
+impl Solution {
+    /// `c · x` for an output row `c`, or `None` when a resonance makes it unbounded.
+    pub fn output(&self, row: &[(usize, f64)], modes: &Modes) -> Option<C64> {
+        if self.singular {
+            return None;
+        }
+        for &i in &self.resonant_modes {
+            if participates(row.iter().copied(), modes, i) {
+                return None;
+            }
+        }
+        Some(row.iter().map(|&(k, c)| self.x[k] * c).sum())
+    }
+
+    /// One DOF's value, or `None` at a resonance that moves it.
+    pub fn dof(&self, k: usize, modes: &Modes) -> Option<C64> {
+        self.output(&[(k, 1.0)], modes)
+    }
+}
+
+/// Whether mode i moves the output `row` (its share is not zero by symmetry).
+fn participates(row: impl Iterator<Item = (usize, f64)>, modes: &Modes, i: usize) -> bool {
+    let (mut share, mut scale) = (0.0, 0.0);
+    for (k, c) in row {
+        let v = c * modes.shapes[(k, i)];
+        share += v;
+        scale += v.abs();
+    }
+    share.abs() > NEGLIGIBLE * scale
+}
+
+/// Responses of several outputs over a list of frequencies.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Response {
+    pub quantity: Quantity,
+    /// Every frequency evaluated (Hz), ascending.
+    pub frequencies_hz: Vec<f64>,
+    /// `values[output][frequency]`: the complex amplitude, or `None` at a resonance.
+    pub values: Vec<Vec<Option<C64>>>,
+    /// The route used (`Modal` or `Direct`).
+    pub method: Method,
+}
+
+/// A harmonic solver for one assembled system and its modes.
+pub struct Harmonic<'a> {
+    asm: &'a Assembly,
+    modes: &'a Modes,
+    /// `α + β ω_i²`: the proportional part of the modal damping.
+    c_prop: Vec<f64>,
+    /// `V = A_d Φ`, one row per dashpot component with nonzero value.
+    v: DMatrix<f64>,
+    /// The matching dashpot values.
+    g: Vec<f64>,
+    /// Modes that some dashpot deforms (a nonzero column of V).
+    coupled: Vec<bool>,
+    method: Method,
+}
+
+impl<'a> Harmonic<'a> {
+    pub fn new(asm: &'a Assembly, modes: &'a Modes, method: Method) -> Harmonic<'a> {
+        let n = modes.len();
+        let c_prop: Vec<f64> = modes
+            .omega
+            .iter()
+            .map(|w| asm.alpha + asm.beta * w * w)
+            .collect();
+        let mut rows: Vec<Vec<f64>> = Vec::new();
+        let mut g = Vec::new();
+        for link in &asm.damper_rows {
+            for r in 0..3 {
+                if link.values[r] == 0.0 {
+                    continue;
+                }
+                let mut row = vec![0.0; n];
+                for (k, &dof) in link.dofs.iter().enumerate() {
+                    let a = link.rows[r][k];
+                    for (i, slot) in row.iter_mut().enumerate() {
+                        *slot += a * modes.shapes[(dof, i)];
+                    }
+                }
+                rows.push(row);
+                g.push(link.values[r]);
+            }
+        }
+        let v = DMatrix::from_fn(rows.len(), n, |a, i| rows[a][i]);
+        let coupled: Vec<bool> = (0..n)
+            .map(|i| {
+                let scale = modes.shapes.column(i).amax().max(f64::MIN_POSITIVE);
+                v.column(i).iter().any(|x| x.abs() > NEGLIGIBLE * scale)
+            })
+            .collect();
+        let method = match method {
+            Method::Auto => {
+                // Woodbury costs about r² n per frequency, an LU n³/3.
+                if 3 * g.len() * g.len() <= n * n {
+                    Method::Modal
+                } else {
+                    Method::Direct
+                }
+            }
+            m => m,
+        };
+        Harmonic {
+            asm,
+            modes,
+            c_prop,
+            v,
+            g,
+            coupled,
+            method,
+        }
+    }
+
+    /// The route this solver uses.
+    pub fn method(&self) -> Method {
+        self.method
+    }
+
+    /// The response of every DOF to the generalized force `f` at angular frequency `omega`.
+    pub fn solve(&self, omega: f64, f: &DVector<C64>) -> Solution {
+        if self.method == Method::Direct {
+            return self.direct(omega, f);
+        }
+        let p = self.modal_force(f);
+        let mut q = vec![C64::new(0.0, 0.0); self.modes.len()];
+        let mut resonant = Vec::new();
+        if !self.modal_solve(omega, &p, &mut q, &mut resonant) {
+            return self.direct(omega, f);
+        }
+        let x = self.to_physical(&q);
+        Solution {
+            x,
+            resonant_modes: resonant,
+            singular: false,
+        }
+    }
+
+    /// `Φᵀ f`.
+    fn modal_force(&self, f: &DVector<C64>) -> Vec<C64> {
+        let phi = &self.modes.shapes;
+        (0..self.modes.len())
+            .map(|i| {
+                phi.column(i)
+                    .iter()
+                    .zip(f.iter())
+                    .map(|(a, b)| b * *a)
+                    .sum()
+            })
+            .collect()
+    }
+
+    fn to_physical(&self, q: &[C64]) -> DVector<C64> {
+        let phi = &self.modes.shapes;
+        let n = self.asm.len();
+        let mut x = DVector::from_element(n, C64::new(0.0, 0.0));
+        for (i, qi) in q.iter().enumerate() {
+            if *qi == C64::new(0.0, 0.0) {
+                continue;
+            }
+            for k in 0..n {
+                x[k] += qi * phi[(k, i)];
+            }
+        }
+        x
+    }
+
+    /// The decoupled part of the modal equations at ω: `q_i = p_i / z_i` and `inv_z_i = 1/z_i`,
+    /// listing undamped excited modes at their pole in `resonant` (their q and 1/z are left 0).
+    /// Returns `false` when a dashpot-coupled mode sits on its pole, so that the Woodbury
+    /// correction would divide by it and the frequency must be solved directly.
+    fn decoupled(
+        &self,
+        omega: f64,
+        p: &[C64],
+        q: &mut [C64],
+        inv_z: &mut [C64],
+        resonant: &mut Vec<usize>,
+    ) -> bool {
+        let w2 = omega * omega;
+        let p_scale: f64 = p.iter().map(|c| c.norm()).sum();
+        for i in 0..self.modes.len() {
+            let wi2 = self.modes.omega[i] * self.modes.omega[i];
+            let z = C64::new(wi2 - w2, omega * self.c_prop[i]);
+            if self.coupled[i] && z.norm() <= WOODBURY_TOLERANCE * wi2.max(w2) {
+                return false;
+            }
+            if z.norm() <= POLE_TOLERANCE * wi2.max(w2) {
+                q[i] = C64::new(0.0, 0.0);
+                inv_z[i] = C64::new(0.0, 0.0);
+                if p[i].norm() > NEGLIGIBLE * p_scale {
+                    resonant.push(i);
+                }
+                continue;
+            }
+            inv_z[i] = z.inv();
+            q[i] = p[i] * inv_z[i];
+        }
+        true
+    }
+
+    /// `(I + iωG V D⁻¹ Vᵀ)⁻¹ iωG t` for the Woodbury correction, given `s_ab = (V D⁻¹ Vᵀ)_ab`
+    /// through `s(a, b)` and `t = V D⁻¹ p`. `None` if the small system is singular.
+    fn woodbury_core(
+        &self,
+        omega: f64,
+        s: impl Fn(usize, usize) -> C64,
+        t: impl Fn(usize) -> C64,
+    ) -> Option<DVector<C64>> {
+        let r = self.g.len();
+        let iw = C64::new(0.0, omega);
+        let mut system = DMatrix::<C64>::identity(r, r);
+        let mut rhs = DVector::<C64>::zeros(r);
+        for a in 0..r {
+            rhs[a] = iw * self.g[a] * t(a);
+            for b in 0..r {
+                system[(a, b)] += iw * self.g[a] * s(a.min(b), a.max(b));
+            }
+        }
+        system.lu().solve(&rhs)
+    }
+
+    /// Solves the modal equations at ω for modal forces `p` into `q`: the decoupled part, then
+    /// with dashpots the Woodbury correction
+    /// `q = u − D⁻¹ Vᵀ (I + iωG V D⁻¹ Vᵀ)⁻¹ iωG V u`, `u = D⁻¹ p`.
+    /// Returns `false` when the frequency must be solved directly.
+    fn modal_solve(&self, omega: f64, p: &[C64], q: &mut [C64], resonant: &mut Vec<usize>) -> bool {
+        let n = self.modes.len();
+        let mut inv_z = vec![C64::new(0.0, 0.0); n];
+        if !self.decoupled(omega, p, q, &mut inv_z, resonant) {
+            return false;
+        }
+        if self.g.is_empty() || omega == 0.0 {
+            return true;
+        }
+        let v = &self.v;
+        let s = |a: usize, b: usize| -> C64 {
+            (0..n).map(|i| inv_z[i] * (v[(a, i)] * v[(b, i)])).sum()
+        };
+        let t = |a: usize| -> C64 { (0..n).map(|i| q[i] * v[(a, i)]).sum() };
+        let Some(y) = self.woodbury_core(omega, s, t) else {
+            return false;
+        };
+        for i in 0..n {
+            let vty: C64 = (0..self.g.len()).map(|a| y[a] * v[(a, i)]).sum();
+            q[i] -= inv_z[i] * vty;
+        }
+        true
+    }
+
+    /// LU solve of `(K − ω²M + iωC) X = F`.
+    fn direct(&self, omega: f64, f: &DVector<C64>) -> Solution {
+        let n = self.asm.len();
+        let w2 = omega * omega;
+        let z = DMatrix::from_fn(n, n, |i, j| {
+            let m = if i == j { self.asm.mass[i] } else { 0.0 };
+            C64::new(
+                self.asm.stiffness[(i, j)] - w2 * m,
+                omega * self.asm.damping[(i, j)],
+            )
+        });
+        let lu = z.lu();
+        let u = lu.u();
+        let (mut lo, mut hi) = (f64::INFINITY, 0.0f64);
+        for i in 0..n {
+            let d = u[(i, i)].norm();
+            lo = lo.min(d);
+            hi = hi.max(d);
+        }
+        let singular_solution = || Solution {
+            x: DVector::from_element(n, C64::new(0.0, 0.0)),
+            resonant_modes: Vec::new(),
+            singular: true,
+        };
+        if n > 0 && lo <= 1e-13 * hi {
+            return singular_solution();
+        }
+        match lu.solve(f) {
+            Some(x) if x.iter().all(|c| c.re.is_finite() && c.im.is_finite()) => Solution {
+                x,
+                resonant_modes: Vec::new(),
+                singular: false,
+            },
+            _ => singular_solution(),
+        }
+    }
+
+    /// The responses of the outputs `rows` (one row per output, over the DOFs) to the
+    /// excitation at every frequency of `frequencies_hz`.
+    pub fn sweep(
+        &self,
+        excitation: &Excitation,
+        rows: &DMatrix<f64>,
+        frequencies_hz: &[f64],
+        quantity: Quantity,
+    ) -> Response {
+        let m = rows.nrows();
+        let nf = frequencies_hz.len();
+        let mut values = vec![vec![None; nf]; m];
+        let sparse_rows: Vec<Vec<(usize, f64)>> = (0..m)
+            .map(|o| {
+                rows.row(o)
+                    .iter()
+                    .enumerate()
+                    .filter(|(_, v)| **v != 0.0)
+                    .map(|(k, v)| (k, *v))
+                    .collect()
+            })
+            .collect();
+        let omegas: Vec<f64> = frequencies_hz
+            .iter()
+            .map(|f| f * std::f64::consts::TAU)
+            .collect();
+
+        if self.method == Method::Direct {
+            for (col, &omega) in omegas.iter().enumerate() {
+                let solution = self.direct(omega, &excitation.at(omega));
+                let factor = quantity.factor(omega);
+                for (o, row) in sparse_rows.iter().enumerate() {
+                    values[o][col] = solution.output(row, self.modes).map(|y| y * factor);
+                }
+            }
+            return Response {
+                quantity,
+                frequencies_hz: frequencies_hz.to_vec(),
+                values,
+                method: Method::Direct,
+            };
+        }
+
+        let n = self.modes.len();
+        let r = self.g.len();
+        let p0 = self.modal_force(&excitation.constant);
+        let p2 = self.modal_force(&excitation.per_omega2);
+        // Modal coordinates of every frequency, then matrix products for everything that is
+        // the same at every frequency: the Woodbury terms and the outputs.
+        let mut q_re = DMatrix::zeros(n, nf);
+        let mut q_im = DMatrix::zeros(n, nf);
+        let (mut iz_re, mut iz_im) = if r > 0 {
+            (DMatrix::zeros(n, nf), DMatrix::zeros(n, nf))
+        } else {
+            (DMatrix::zeros(0, 0), DMatrix::zeros(0, 0))
+        };
+        let mut p = vec![C64::new(0.0, 0.0); n];
+        let mut q = vec![C64::new(0.0, 0.0); n];
+        let mut inv_z = vec![C64::new(0.0, 0.0); n];
+        let mut resonant: Vec<(usize, Vec<usize>)> = Vec::new();
+        let mut direct_columns: Vec<usize> = Vec::new();
+        for (col, &omega) in omegas.iter().enumerate() {
+            let w2 = omega * omega;
+            for i in 0..n {
+                p[i] = p0[i] + p2[i] * w2;
+            }
+            let mut on_pole = Vec::new();
+            if !self.decoupled(omega, &p, &mut q, &mut inv_z, &mut on_pole) {
+                direct_columns.push(col);
+                continue;
+            }
+            if !on_pole.is_empty() {
+                resonant.push((col, on_pole));
+            }
+            for i in 0..n {
+                q_re[(i, col)] = q[i].re;
+                q_im[(i, col)] = q[i].im;
+                if r > 0 && self.coupled[i] {
+                    iz_re[(i, col)] = inv_z[i].re;
+                    iz_im[(i, col)] = inv_z[i].im;
+                }
+            }
+        }
+        if r > 0 {
+            let singular = self.woodbury_sweep(
+                &omegas,
+                &direct_columns,
+                &mut q_re,
+                &mut q_im,
+                &iz_re,
+                &iz_im,
+            );
+            direct_columns.extend(singular);
+        }
+        let out_phi = rows * &self.modes.shapes;
+        let y_re = &out_phi * &q_re;
+        let y_im = &out_phi * &q_im;
+        for (col, &omega) in omegas.iter().enumerate() {
+            let factor = quantity.factor(omega);
+            for o in 0..m {
+                values[o][col] = Some(C64::new(y_re[(o, col)], y_im[(o, col)]) * factor);
+            }
+        }
+        for (col, modes_on_pole) in resonant {
+            for (o, row) in sparse_rows.iter().enumerate() {
+                if modes_on_pole
+                    .iter()
+                    .any(|&i| participates(row.iter().copied(), self.modes, i))
+                {
+                    values[o][col] = None;
+                }
+            }
+        }
+        for col in direct_columns {
+            let omega = omegas[col];
+            let solution = self.direct(omega, &excitation.at(omega));
+            let factor = quantity.factor(omega);
+            for (o, row) in sparse_rows.iter().enumerate() {
+                values[o][col] = solution.output(row, self.modes).map(|y| y * factor);
+            }
+        }
+        Response {
+            quantity,
+            frequencies_hz: frequencies_hz.to_vec(),
+            values,
+            method: Method::Modal,
+        }
+    }
+
+    /// The Woodbury correction for every frequency at once: with `U = D⁻¹P` (in `q`) and
+    /// `Z = D⁻¹` (in `iz`, coupled modes only), `S_ab = Σ_i V_ai V_bi Z_i` and `T = V U` are
+    /// matrix products over all frequencies; only the r × r solves remain per frequency; then
+    /// `Q = U − Z ∘ (Vᵀ Y)`.
+    fn woodbury_sweep(
+        &self,
+        omegas: &[f64],
+        direct_columns: &[usize],
+        q_re: &mut DMatrix<f64>,
+        q_im: &mut DMatrix<f64>,
+        iz_re: &DMatrix<f64>,
+        iz_im: &DMatrix<f64>,
+    ) -> Vec<usize> {
+        let (n, r, nf) = (self.modes.len(), self.g.len(), omegas.len());
+        let pairs: Vec<(usize, usize)> = (0..r).flat_map(|a| (a..r).map(move |b| (a, b))).collect();
+        let products = DMatrix::from_fn(pairs.len(), n, |k, i| {
+            self.v[(pairs[k].0, i)] * self.v[(pairs[k].1, i)]
+        });
+        let (s_re, s_im) = (&products * iz_re, &products * iz_im);
+        let (t_re, t_im) = (&self.v * &*q_re, &self.v * &*q_im);
+        let pair_index = |a: usize, b: usize| a * r - a * (a + 1) / 2 + b;
+        let mut y_re = DMatrix::zeros(r, nf);
+        let mut y_im = DMatrix::zeros(r, nf);
+        let mut singular = Vec::new();
+        for (col, &omega) in omegas.iter().enumerate() {
+            if omega == 0.0 || direct_columns.contains(&col) {
+                continue;
+            }
+            let s = |a: usize, b: usize| {
+                let k = pair_index(a, b);
+                C64::new(s_re[(k, col)], s_im[(k, col)])
+            };
+            let t = |a: usize| C64::new(t_re[(a, col)], t_im[(a, col)]);
+            match self.woodbury_core(omega, s, t) {
+                Some(y) => {
+                    for a in 0..r {
+                        y_re[(a, col)] = y[a].re;
+                        y_im[(a, col)] = y[a].im;
+                    }
+                }
+                // A singular capacitance matrix: that frequency is solved directly.
+                None => singular.push(col),
+            }
+        }
+        let vt = self.v.transpose();
+        let (w_re, w_im) = (&vt * &y_re, &vt * &y_im);
+        for col in 0..nf {
+            for i in 0..n {
+                let z = C64::new(iz_re[(i, col)], iz_im[(i, col)]);
+                if z == C64::new(0.0, 0.0) {
+                    continue;
+                }
+                let c = z * C64::new(w_re[(i, col)], w_im[(i, col)]);
+                q_re[(i, col)] -= c.re;
+                q_im[(i, col)] -= c.im;
+            }
+        }
+        singular
+    }
+}

@@ -1,0 +1,262 @@
+//! Eigenvalues of a real square matrix: Hessenberg reduction (nalgebra), then the implicit
+//! double-shift QR iteration of Francis on the active window only (the algorithm of EISPACK's
+//! `hqr`), with exceptional shifts after 10 and 20 iterations without deflation.
+//!
+//! Why not nalgebra's `Schur`: it accumulates Q or at least updates the whole matrix on every
+//! sweep (about three times the work when only eigenvalues are wanted), its eigenvalue-only
+//! entry point iterates without bound, and without exceptional shifts it stalls on some of our
+//! state matrices (a 12 × 12 one with clustered eigenvalues never converged). This is used
+//! for the damped modes, where only the eigenvalues are needed; nalgebra's `Schur` remains
+//! the fallback, and the tests hold the two to each other.
+
+use nalgebra::{Complex, DMatrix, Hessenberg};
+
+/// Iterations allowed per eigenvalue before giving up (exceptional shifts at 10, 20, 30…).
+const MAX_ITERATIONS: usize = 60;
+
+/// The eigenvalues of `a` (any order), or `None` if the iteration did not converge.
+pub fn eigenvalues(a: DMatrix<f64>) -> Option<Vec<Complex<f64>>> {
+    let n = a.nrows();
+    if n == 0 {
+        return Some(Vec::new());
+    }
+    if a.iter().any(|v| !v.is_finite()) {
+        return None;
+    }
+    let mut h = Hessenberg::new(a).unpack_h();
+    hessenberg_eigenvalues(&mut h)
+}
+
+/// Eigenvalues of an upper Hessenberg matrix, destroying it.
+fn hessenberg_eigenvalues(h: &mut DMatrix<f64>) -> Option<Vec<Complex<f64>>> {
+    let n = h.nrows();
+    let mut out = vec![Complex::new(0.0, 0.0); n];
+    let mut norm = 0.0;
+    for i in 0..n {
+        for j in i.saturating_sub(1)..n {
+            norm += h[(i, j)].abs();
+        }
+    }
+    // Exceptional shifts are applied to the diagonal; `shift` remembers the total.
+    let mut shift = 0.0;
+    // The active window is rows/columns l..=last; `last` moves up as eigenvalues deflate.
+    let mut last = n as isize - 1;
+    while last >= 0 {
+        let nn = last as usize;
+        let mut iterations = 0;
+        loop {
+            // Find the lowest l with a negligible subdiagonal h[l][l-1].
+            let mut l = nn;
+            while l > 0 {
+                let mut s = h[(l - 1, l - 1)].abs() + h[(l, l)].abs();
+                if s == 0.0 {
+                    s = norm;
+                }
+                if h[(l, l - 1)].abs() + s == s {
+                    h[(l, l - 1)] = 0.0;
+                    break;
+                }
+                l -= 1;
+            }
+            let x = h[(nn, nn)];
+            if l == nn {
+                // One real eigenvalue deflates.
+                out[nn] = Complex::new(x + shift, 0.0);
+                last -= 1;
+                break;
+            }
+            let y = h[(nn - 1, nn - 1)];
+            let w = h[(nn, nn - 1)] * h[(nn - 1, nn)];
+            if l + 1 == nn {
+                // A 2 × 2 block deflates: two real or a complex pair.
+                let p = 0.5 * (y - x);
+                let q = p * p + w;
+                let z = q.abs().sqrt();
+                let x = x + shift;
+                if q >= 0.0 {
+                    let z = p + z.copysign(p);
+                    out[nn - 1] = Complex::new(x + z, 0.0);
+                    out[nn] = Complex::new(if z != 0.0 { x - w / z } else { x + z }, 0.0);
+                } else {
+                    out[nn - 1] = Complex::new(x + p, z);
+                    out[nn] = Complex::new(x + p, -z);
+                }
+                last -= 2;
+                break;
+            }
+            if iterations == MAX_ITERATIONS {
+                return None;
+            }
+            let (mut x, mut y, mut w) = (x, y, w);
+            if iterations > 0 && iterations % 10 == 0 {
+                // Exceptional shift: break a cycle the standard shifts fell into.
+                shift += x;
+                for i in 0..=nn {
+                    h[(i, i)] -= x;
+                }
+                let s = h[(nn, nn - 1)].abs() + h[(nn - 1, nn - 2)].abs();
+                x = 0.75 * s;
+                y = x;
+                w = -0.4375 * s * s;
+            }
+            iterations += 1;
+            francis_step(h, l, nn, x, y, w);
+        }
+    }
+    Some(out)
+}
+
+/// One implicit double-shift QR sweep on rows/columns l..=nn with the shifts given by the
+/// trailing 2 × 2 block (trace `x + y`, determinant `x y − w`).
+fn francis_step(h: &mut DMatrix<f64>, l: usize, nn: usize, x: f64, y: f64, w: f64) {
+    // Look for two consecutive small subdiagonals, to start the bulge as low as possible.
+    let mut m = nn - 2;
+    let (mut p, mut q, mut r);
+    loop {
+        let z = h[(m, m)];
+        let rr = x - z;
+        let ss = y - z;
+        p = (rr * ss - w) / h[(m + 1, m)] + h[(m, m + 1)];
+        q = h[(m + 1, m + 1)] - z - rr - ss;
+        r = h[(m + 2, m + 1)];
+        let s = p.abs() + q.abs() + r.abs();
+        p /= s;
+        q /= s;
+        r /= s;
+        if m == l {
+            break;
+        }
+        let u = h[(m, m - 1)].abs() * (q.abs() + r.abs());
+        let v = p.abs() * (h[(m - 1, m - 1)].abs() + z.abs() + h[(m + 1, m + 1)].abs());
+        if u + v == v {
+            break;
+        }
+        m -= 1;
+    }
+    for i in m + 2..=nn {
+        h[(i, i - 2)] = 0.0;
+        if i != m + 2 {
+            h[(i, i - 3)] = 0.0;
+        }
+    }
+    // Chase the bulge down with 3 × 3 Householder reflections.
+    for k in m..nn {
+        let mut scale = 1.0;
+        if k != m {
+            p = h[(k, k - 1)];
+            q = h[(k + 1, k - 1)];
+            r = if k + 1 != nn { h[(k + 2, k - 1)] } else { 0.0 };
+            scale = p.abs() + q.abs() + r.abs();
+            if scale != 0.0 {
+                p /= scale;
+                q /= scale;
+                r /= scale;
+            }
+        }
+        let s = (p * p + q * q + r * r).sqrt().copysign(p);
+        if s == 0.0 {
+            continue;
+        }
+        if k == m {
+            if l != m {
+                h[(k, k - 1)] = -h[(k, k - 1)];
+            }
+        } else {
+            h[(k, k - 1)] = -s * scale;
+        }
+        p += s;
+        let (vx, vy, vz) = (p / s, q / s, r / s);
+        let (q, r) = (q / p, r / p);
+        let three = k + 1 != nn;
+        // Rows k, k+1, k+2 of the active window, from column k on.
+        for j in k..=nn {
+            let mut t = h[(k, j)] + q * h[(k + 1, j)];
+            if three {
+                t += r * h[(k + 2, j)];
+                h[(k + 2, j)] -= t * vz;
+            }
+            h[(k + 1, j)] -= t * vy;
+            h[(k, j)] -= t * vx;
+        }
+        // Columns k, k+1, k+2, rows l to min(nn, k+3).
+        for i in l..=nn.min(k + 3) {
+            let mut t = vx * h[(i, k)] + vy * h[(i, k + 1)];
+            if three {
+                t += vz * h[(i, k + 2)];
+                h[(i, k + 2)] -= t * r;
+            }
+            h[(i, k + 1)] -= t * q;
+            h[(i, k)] -= t;
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn sorted(mut v: Vec<Complex<f64>>) -> Vec<Complex<f64>> {
+        v.sort_by(|a, b| a.re.total_cmp(&b.re).then(a.im.total_cmp(&b.im)));
+        v
+    }
+
+    #[test]
+    fn known_spectra() {
+        // Companion-like matrices with known eigenvalues: a rotation-dilation and a triangle.
+        let a = DMatrix::from_row_slice(2, 2, &[0.0, 1.0, -4.0, -0.2]);
+        let e = eigenvalues(a).unwrap();
+        let expected = Complex::new(-0.1, (4.0f64 - 0.01).sqrt());
+        assert!(e.iter().any(|z| (z - expected).norm() < 1e-14));
+        let t = DMatrix::from_row_slice(
+            4,
+            4,
+            &[
+                1.0, 2.0, 3.0, 4.0, 0.0, -2.0, 1.0, 0.5, 0.0, 0.0, 3.0, 9.0, 0.0, 0.0, 0.0, 0.5,
+            ],
+        );
+        let e = sorted(eigenvalues(t).unwrap());
+        for (z, want) in e.iter().zip([-2.0, 0.5, 1.0, 3.0]) {
+            assert!(
+                (z - Complex::new(want, 0.0)).norm() < 1e-12,
+                "{z} vs {want}"
+            );
+        }
+        // Exact zero blocks and repeated eigenvalues (where nalgebra's Schur can stall).
+        let mut z = DMatrix::zeros(6, 6);
+        z[(0, 3)] = 1.0;
+        z[(3, 3)] = -0.3;
+        z[(4, 4)] = -0.3;
+        z[(5, 5)] = -0.3;
+        let e = sorted(eigenvalues(z).unwrap());
+        assert_eq!(e.iter().filter(|c| c.norm() < 1e-14).count(), 3);
+        assert_eq!(e.iter().filter(|c| (c.re + 0.3).abs() < 1e-12).count(), 3);
+    }
+
+    #[test]
+    fn agrees_with_nalgebra_on_random_matrices() {
+        let mut seed = 0x2545F4914F6CDD1Du64;
+        let mut next = || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        for n in [3usize, 5, 8, 17, 40] {
+            for _ in 0..5 {
+                let a = DMatrix::from_fn(n, n, |_, _| next());
+                let Some(reference) = nalgebra::Schur::try_new(a.clone(), f64::EPSILON, 10_000)
+                else {
+                    continue;
+                };
+                let ours = sorted(eigenvalues(a.clone()).unwrap());
+                let theirs = sorted(reference.complex_eigenvalues().iter().copied().collect());
+                for (x, y) in ours.iter().zip(&theirs) {
+                    assert!((x - y).norm() < 1e-10, "n = {n}: {x} vs {y}");
+                }
+                // The trace is the sum of the eigenvalues.
+                let sum: Complex<f64> = ours.iter().sum();
+                assert!((sum.re - a.trace()).abs() < 1e-10 && sum.im.abs() < 1e-10);
+            }
+        }
+    }
+}

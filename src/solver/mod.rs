@@ -1,0 +1,80 @@
+//! The physics: assembly of M, K and C, modes, harmonic and periodic response, and damper
+//! design. Depends on the checked [`crate::model::Model`] and nalgebra only.
+//!
+//! Typical use:
+//! ```
+//! use damperlab::{catalog, solver};
+//! let (_, model) = catalog::load("sdof").unwrap();
+//! let analysis = solver::Analysis::new(&model).unwrap();
+//! assert_eq!(analysis.modes.len(), 1);
+//! ```
+
+pub mod assemble;
+pub mod damper;
+pub mod error;
+pub mod harmonic;
+pub mod hqr;
+pub mod modes;
+pub mod periodic;
+pub mod statespace;
+pub mod sweep;
+
+pub use assemble::{Assembly, Dof, DofMap, Excitation};
+pub use damper::{DamperDesign, DamperRequest, Target, Tuning, add_damper, design_damper};
+pub use error::SolveError;
+pub use harmonic::{Harmonic, Method, Quantity, Response, Solution};
+pub use modes::{ModeDamping, Modes};
+pub use periodic::{PeriodicResponse, periodic_response};
+pub use sweep::{base_grid, sweep_frequencies};
+
+use crate::model::Model;
+
+/// A model's assembled matrices and modes: everything that depends on the model alone.
+#[derive(Clone, Debug)]
+pub struct Analysis {
+    pub assembly: Assembly,
+    pub modes: Modes,
+}
+
+impl Analysis {
+    pub fn new(model: &Model) -> Result<Analysis, SolveError> {
+        let assembly = Assembly::new(model);
+        let modes = Modes::new(&assembly)?;
+        Ok(Analysis { assembly, modes })
+    }
+
+    /// The response of every DOF (rows of the identity) or of the given output rows to the
+    /// model's harmonic loads over the model's sweep, refined around the natural frequencies.
+    pub fn sweep(
+        &self,
+        model: &Model,
+        rows: Option<&nalgebra::DMatrix<f64>>,
+        quantity: Quantity,
+        method: Method,
+    ) -> Response {
+        let frequencies = sweep_frequencies(&model.sweep, &self.modes);
+        self.response_at(model, rows, &frequencies, quantity, method)
+    }
+
+    /// The response at the given frequencies (Hz), without refinement.
+    pub fn response_at(
+        &self,
+        model: &Model,
+        rows: Option<&nalgebra::DMatrix<f64>>,
+        frequencies_hz: &[f64],
+        quantity: Quantity,
+        method: Method,
+    ) -> Response {
+        let excitation = self.assembly.harmonic_forces(model);
+        let solver = Harmonic::new(&self.assembly, &self.modes, method);
+        let identity;
+        let rows = match rows {
+            Some(r) => r,
+            None => {
+                identity = nalgebra::DMatrix::identity(self.assembly.len(), self.assembly.len());
+                &identity
+            }
+        };
+        solver.sweep(&excitation, rows, frequencies_hz, quantity)
+    }
+}

@@ -1,0 +1,159 @@
+//! Response to periodic excitation (physics.md § 7, paper eqs. 18–20).
+//!
+//! `f(t) = f₀ + Σ_{n≥1} Re(F_n e^{i n ω₀ t})` gives, term by term,
+//! `x(t) = K⁻¹ f₀ + Σ_n Re(X(nω₀; F_n) e^{i n ω₀ t})`. The static part needs a model that
+//! springs hold (no rigid-body mode). A harmonic whose frequency `n f₀` lies within ±5 % of a
+//! natural frequency excites that mode strongly, and is reported.
+
+use nalgebra::{Cholesky, DVector};
+
+use super::assemble::Assembly;
+use super::error::SolveError;
+use super::harmonic::{Harmonic, Method};
+use super::modes::Modes;
+use crate::model::{C64, LoadSpec, Model};
+
+/// A harmonic within this fraction of a natural frequency is near resonance.
+pub const NEAR_RESONANCE: f64 = 0.05;
+
+/// One term of the periodic response.
+#[derive(Clone, Debug)]
+pub struct HarmonicTerm {
+    pub order: u32,
+    pub frequency_hz: f64,
+    /// Complex amplitude of every DOF (`None` at an undamped resonance).
+    pub x: Vec<Option<C64>>,
+}
+
+/// A harmonic close to a natural frequency.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct NearResonance {
+    pub order: u32,
+    pub frequency_hz: f64,
+    /// Mode number, 1-based.
+    pub mode: usize,
+    pub mode_frequency_hz: f64,
+}
+
+#[derive(Clone, Debug)]
+pub struct PeriodicResponse {
+    pub base_hz: f64,
+    /// `K⁻¹ f₀` for every DOF.
+    pub static_part: DVector<f64>,
+    /// Orders 1, 2, … present in the loads, ascending.
+    pub harmonics: Vec<HarmonicTerm>,
+    pub near_resonance: Vec<NearResonance>,
+    /// Sample times over one period (s).
+    pub times: Vec<f64>,
+    /// `samples[dof][k]`: x(t_k); `None` for a DOF an undamped resonance drives.
+    pub samples: Vec<Option<Vec<f64>>>,
+}
+
+/// The periodic response of the model's periodic loads, sampled at `samples` points of one
+/// period. Errors when the model has no periodic load, or a static part but is not held.
+pub fn periodic_response(
+    model: &Model,
+    asm: &Assembly,
+    modes: &Modes,
+    samples: usize,
+) -> Result<PeriodicResponse, SolveError> {
+    let n = asm.len();
+    let mut base_hz = None;
+    // Generalized force per order (0 = static).
+    let mut terms: Vec<(u32, DVector<C64>)> = Vec::new();
+    for load in &model.loads {
+        let LoadSpec::Periodic {
+            base_hz: f0,
+            terms: list,
+        } = &load.kind
+        else {
+            continue;
+        };
+        base_hz = Some(*f0);
+        for (order, force) in list {
+            let index = match terms.iter().position(|(o, _)| o == order) {
+                Some(i) => i,
+                None => {
+                    terms.push((*order, DVector::from_element(n, C64::new(0.0, 0.0))));
+                    terms.len() - 1
+                }
+            };
+            asm.add_point_force(model, load.body, load.at, force, &mut terms[index].1);
+        }
+    }
+    let Some(base_hz) = base_hz else {
+        return Err(SolveError::Request(
+            "the model has no periodic load (kind \"periodic\"): nothing to analyse".to_owned(),
+        ));
+    };
+    terms.sort_by_key(|t| t.0);
+
+    let mut static_part = DVector::zeros(n);
+    if let Some((_, f0)) = terms.iter().find(|(o, _)| *o == 0) {
+        let f0 = f0.map(|c| c.re);
+        if f0.iter().any(|v| *v != 0.0) {
+            if modes.rigid_count() > 0 {
+                return Err(SolveError::NotHeld {
+                    rigid_modes: modes.rigid_count(),
+                });
+            }
+            let chol = Cholesky::new(asm.stiffness.clone()).ok_or(SolveError::NotHeld {
+                rigid_modes: modes.rigid_count().max(1),
+            })?;
+            static_part = chol.solve(&f0);
+        }
+    }
+
+    let solver = Harmonic::new(asm, modes, Method::Auto);
+    let mut harmonics = Vec::new();
+    let mut near_resonance = Vec::new();
+    for (order, force) in terms.iter().filter(|(o, _)| *o > 0) {
+        let frequency_hz = base_hz * *order as f64;
+        let omega = frequency_hz * std::f64::consts::TAU;
+        let solution = solver.solve(omega, force);
+        let x = (0..n).map(|k| solution.dof(k, modes)).collect();
+        harmonics.push(HarmonicTerm {
+            order: *order,
+            frequency_hz,
+            x,
+        });
+        for i in 0..modes.len() {
+            let fi = modes.frequency_hz(i);
+            if !modes.rigid[i] && (frequency_hz - fi).abs() <= NEAR_RESONANCE * fi {
+                near_resonance.push(NearResonance {
+                    order: *order,
+                    frequency_hz,
+                    mode: i + 1,
+                    mode_frequency_hz: fi,
+                });
+            }
+        }
+    }
+
+    let samples = samples.max(2);
+    let period = 1.0 / base_hz;
+    let times: Vec<f64> = (0..samples)
+        .map(|k| period * k as f64 / samples as f64)
+        .collect();
+    let series = (0..n)
+        .map(|k| {
+            let mut values = vec![static_part[k]; samples];
+            for h in &harmonics {
+                let x = h.x[k]?;
+                let w = h.frequency_hz * std::f64::consts::TAU;
+                for (v, t) in values.iter_mut().zip(&times) {
+                    *v += (x * C64::from_polar(1.0, w * t)).re;
+                }
+            }
+            Some(values)
+        })
+        .collect();
+    Ok(PeriodicResponse {
+        base_hz,
+        static_part,
+        harmonics,
+        near_resonance,
+        times,
+        samples: series,
+    })
+}

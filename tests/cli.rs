@@ -1,0 +1,240 @@
+//! The `damperlab` command line, run as a process (native only).
+#![cfg(not(target_arch = "wasm32"))]
+
+use std::process::Command;
+
+use serde_json::Value;
+
+fn damperlab(args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_damperlab"))
+        .args(args)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .expect("run damperlab");
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8(out.stdout).unwrap(),
+        String::from_utf8(out.stderr).unwrap(),
+    )
+}
+
+fn json(args: &[&str]) -> Value {
+    let (code, out, err) = damperlab(args);
+    assert_eq!(code, 0, "{args:?}: {err}");
+    serde_json::from_str(&out).unwrap_or_else(|e| panic!("{args:?}: {e}\n{out}"))
+}
+
+#[test]
+fn modes_json_has_the_documented_keys() {
+    let v = json(&["modes", "models/paper-block-damper.json", "--json"]);
+    assert_eq!(
+        v["dofs"],
+        serde_json::json!(["block.x", "block.y", "block.rz", "damper.y"])
+    );
+    let modes = v["modes"].as_array().unwrap();
+    assert_eq!(modes.len(), 4);
+    for (i, m) in modes.iter().enumerate() {
+        assert_eq!(m["index"], i + 1);
+        assert!(m["frequency_hz"].as_f64().unwrap() > 0.0);
+        assert_eq!(m["rigid_body"], false);
+        assert!(m["damping_ratio"].as_f64().is_some());
+        assert_eq!(m["shape"].as_array().unwrap().len(), 4);
+    }
+    // The block's vertical mode split in two around 6.00 Hz by the damper.
+    let f: Vec<f64> = modes
+        .iter()
+        .map(|m| m["frequency_hz"].as_f64().unwrap())
+        .collect();
+    assert!(f[1] < 5.9974 && f[2] > 5.9974);
+}
+
+#[test]
+fn modes_table() {
+    let (code, out, _) = damperlab(&["modes", "models/car-bounce-pitch.json"]);
+    assert_eq!(code, 0);
+    assert!(out.contains("5.85929") && out.contains("9.43409"), "{out}");
+}
+
+#[test]
+fn frf_json_every_dof_and_outputs() {
+    let v = json(&["frf", "models/sdof.json", "--at", "1,3.1831,5", "--json"]);
+    assert_eq!(v["quantity"], "disp");
+    assert_eq!(v["frequencies_hz"], serde_json::json!([1.0, 3.1831, 5.0]));
+    let x = v["responses"]["mass.y"].as_array().unwrap();
+    assert_eq!(x.len(), 3);
+    // X = F/(k − mω² + iωc) at 1 Hz.
+    let w = std::f64::consts::TAU;
+    let d = (4000.0 - 10.0 * w * w, w * 8.0);
+    let norm = d.0 * d.0 + d.1 * d.1;
+    assert!((x[0][0].as_f64().unwrap() - 10.0 * d.0 / norm).abs() < 1e-15);
+    assert!((x[0][1].as_f64().unwrap() + 10.0 * d.1 / norm).abs() < 1e-15);
+
+    let v = json(&[
+        "frf",
+        "models/paper-block-damper.json",
+        "--from",
+        "1",
+        "--to",
+        "9",
+        "--points",
+        "50",
+        "--output",
+        "block@0,0.1:y",
+        "--output",
+        "damper:y",
+        "--quantity",
+        "acc",
+        "--json",
+    ]);
+    assert_eq!(v["quantity"], "acc");
+    let responses = v["responses"].as_object().unwrap();
+    assert_eq!(responses.len(), 2);
+    let n = v["frequencies_hz"].as_array().unwrap().len();
+    assert!(n >= 50);
+    assert_eq!(responses["block@0,0.1:y"].as_array().unwrap().len(), n);
+    assert_eq!(v["units"]["damper:y"], "m/s²");
+}
+
+#[test]
+fn frf_undamped_resonance_is_null() {
+    let modes = json(&["modes", "models/two-dof-absorber.json", "--json"]);
+    let f1 = modes["modes"][0]["frequency_hz"].as_f64().unwrap();
+    let v = json(&[
+        "frf",
+        "models/two-dof-absorber.json",
+        "--at",
+        &format!("{f1:?},1.0"),
+        "--json",
+    ]);
+    assert_eq!(v["responses"]["main.y"][0], Value::Null);
+    assert!(v["responses"]["main.y"][1].is_array());
+    let (code, out, _) = damperlab(&[
+        "frf",
+        "models/two-dof-absorber.json",
+        "--at",
+        &format!("{f1:?}"),
+    ]);
+    assert_eq!(code, 0);
+    assert!(out.contains("resonance"));
+}
+
+#[test]
+fn check_periodic_matrices() {
+    let (code, out, _) = damperlab(&["check", "models/paper-block.json"]);
+    assert_eq!(code, 0);
+    assert!(
+        out.contains("0.108333") && out.contains("from rect"),
+        "{out}"
+    );
+    let v = json(&[
+        "periodic",
+        "models/engine-mount.json",
+        "--json",
+        "--samples",
+        "16",
+    ]);
+    assert_eq!(v["near_resonance"][0]["order"], 2);
+    assert_eq!(v["samples"]["engine.y"].as_array().unwrap().len(), 16);
+    let v = json(&["matrices", "models/car-bounce-pitch.json", "--json"]);
+    assert_eq!(v["K"][0][0], 40000.0);
+    assert_eq!(v["M"][1][1], 810.0);
+    assert_eq!(v["A"]["matrix"].as_array().unwrap().len(), 6);
+}
+
+#[test]
+fn design_damper_writes_a_valid_model() {
+    let dir = std::env::temp_dir().join(format!("damperlab-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let out_file = dir.join("damped.json");
+    let v = json(&[
+        "design-damper",
+        "models/paper-block.json",
+        "--body",
+        "block",
+        "--at",
+        "0,0.1",
+        "--direction-deg",
+        "90",
+        "--mode",
+        "2",
+        "--write",
+        out_file.to_str().unwrap(),
+        "--json",
+    ]);
+    assert!((v["mass_kg"].as_f64().unwrap() - 0.5).abs() < 1e-12);
+    assert!((v["stiffness_n_per_m"].as_f64().unwrap() - 710.0).abs() < 1e-7);
+    let damped = json(&["modes", out_file.to_str().unwrap(), "--json"]);
+    assert_eq!(damped["modes"].as_array().unwrap().len(), 4);
+    assert_eq!(damped["rigid_body_modes"], 0);
+    let v = json(&[
+        "design-damper",
+        "models/sdof.json",
+        "--body",
+        "mass",
+        "--at",
+        "0,0",
+        "--direction-deg",
+        "90",
+        "--target-hz",
+        "3",
+        "--tuning",
+        "den-hartog",
+        "--json",
+    ]);
+    assert_eq!(v["tuning"], "den-hartog");
+    assert!(v["zeta"].as_f64().unwrap() > 0.12);
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn exit_codes_and_messages() {
+    let dir = std::env::temp_dir().join(format!("damperlab-bad-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let bad = dir.join("bad.json");
+    std::fs::write(&bad, r#"{"format": "damperlab-model", "version": 1, "bodies": [{"id": "b", "mass": -1, "inertia": 1, "position": [0, 0]}]}"#).unwrap();
+    let (code, out, err) = damperlab(&["check", bad.to_str().unwrap()]);
+    assert_eq!(code, 1);
+    assert!(out.is_empty());
+    assert!(
+        err.contains("bodies[0] (\"b\"): mass must be > 0, got -1"),
+        "{err}"
+    );
+
+    let (code, _, err) = damperlab(&["modes", "no/such/file.json"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("cannot read"));
+    let (code, _, _) = damperlab(&["frobnicate"]);
+    assert_eq!(code, 2);
+    let (code, _, err) = damperlab(&["frf", "models/sdof.json", "--quantity", "jerk"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("expected disp, vel or acc"));
+    let (code, _, err) = damperlab(&["frf", "models/sdof.json", "--output", "mass@x:y"]);
+    assert_eq!(code, 2, "{err}");
+
+    // A static response of a free model cannot be done: exit 3.
+    let free = dir.join("free.json");
+    std::fs::write(&free, r#"{"format": "damperlab-model", "version": 1, "bodies": [{"id": "b", "mass": 1, "inertia": 1, "position": [0, 0]}],
+        "loads": [{"id": "p", "kind": "periodic", "body": "b", "base_hz": 1, "harmonics": [{"order": 0, "fy": 1}]}]}"#).unwrap();
+    let (code, _, err) = damperlab(&["periodic", free.to_str().unwrap()]);
+    assert_eq!(code, 3);
+    assert!(err.contains("not held: 3 rigid-body modes"), "{err}");
+    let (code, _, err) = damperlab(&[
+        "design-damper",
+        "models/paper-block.json",
+        "--body",
+        "block",
+        "--at",
+        "0,0",
+        "--direction-deg",
+        "0",
+        "--mode",
+        "2",
+    ]);
+    assert_eq!(code, 3);
+    assert!(err.contains("does not move"), "{err}");
+    std::fs::remove_dir_all(&dir).ok();
+
+    let (code, out, _) = damperlab(&["--help"]);
+    assert_eq!(code, 0);
+    assert!(out.contains("design-damper"));
+}
