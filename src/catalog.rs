@@ -77,6 +77,7 @@ pub fn generated_chain(bodies: usize, dashpots: bool) -> ModelFile {
             f_max_hz: Some(10.0),
             points: Some(1000),
             spacing: None,
+            excitation_hz: None,
             outputs: Vec::new(),
         }),
     };

@@ -8,6 +8,8 @@
 //! - `cli` (native only): the `damperlab` command line.
 
 pub mod catalog;
+pub mod doc;
+pub mod draw;
 pub mod model;
 pub mod solver;
 

@@ -44,6 +44,8 @@ pub struct Model {
     pub beta: f64,
     pub loads: Vec<Load>,
     pub sweep: Sweep,
+    /// The excitation frequency to open a page with (Hz), if the file gives one.
+    pub excitation_hz: Option<f64>,
     pub outputs: Vec<Probe>,
 }
 
@@ -461,6 +463,23 @@ impl Checker<'_> {
         }
 
         let (sweep, outputs) = self.analysis(file, &bodies);
+        let excitation_hz = file
+            .analysis
+            .as_ref()
+            .and_then(|a| a.excitation_hz)
+            .and_then(|f| {
+                let loc = Location::section("analysis");
+                let f = self.positive(&loc, "excitation_hz", f, "Hz")?;
+                if f > MAX_FREQUENCY_HZ {
+                    self.fail(
+                        &loc,
+                        "excitation_hz",
+                        format!("excitation_hz must be at most {MAX_FREQUENCY_HZ:e} Hz, got {f}"),
+                    );
+                    return None;
+                }
+                Some(f)
+            });
         Model {
             name: file.name.clone().unwrap_or_default(),
             bodies,
@@ -470,6 +489,7 @@ impl Checker<'_> {
             beta,
             loads,
             sweep,
+            excitation_hz,
             outputs,
         }
     }
@@ -941,6 +961,7 @@ impl Model {
             beta: 0.0,
             loads: Vec::new(),
             sweep: DEFAULT_SWEEP,
+            excitation_hz: None,
             outputs: Vec::new(),
         }
     }

@@ -302,6 +302,10 @@ pub struct AnalysisFile {
     pub points: Option<u64>,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub spacing: Option<Spacing>,
+    /// The excitation frequency a page opens with, for its cursor and forced-response
+    /// animation (Hz).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub excitation_hz: Option<f64>,
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub outputs: Vec<OutputFile>,
 }
@@ -1123,9 +1127,17 @@ fn read_analysis(map: &Map<String, Value>, issues: &mut Issues) -> AnalysisFile 
         "spacing",
         &[("linear", Spacing::Linear), ("log", Spacing::Log)],
     );
+    let excitation_hz = o.opt_number("excitation_hz");
     let outputs = o.list("outputs", false);
     o.finish(
-        &["f_min_hz", "f_max_hz", "points", "spacing", "outputs"],
+        &[
+            "f_min_hz",
+            "f_max_hz",
+            "points",
+            "spacing",
+            "excitation_hz",
+            "outputs",
+        ],
         "analysis",
     );
     let outputs = read_list(outputs, Collection::Outputs, issues, read_output);
@@ -1134,6 +1146,7 @@ fn read_analysis(map: &Map<String, Value>, issues: &mut Issues) -> AnalysisFile 
         f_max_hz,
         points,
         spacing,
+        excitation_hz,
         outputs,
     }
 }

@@ -330,6 +330,7 @@ pub fn add_damper(
             f_max_hz: None,
             points: None,
             spacing: None,
+            excitation_hz: None,
             outputs: Vec::new(),
         });
     if analysis.outputs.is_empty() {

@@ -1,0 +1,514 @@
+//! The page's non-DOM logic: the reducer, the editable fields, the view transform, the scene
+//! and hit-testing, the animation motion, and the chart data. Runs natively and in Node.
+
+mod common;
+
+use damperlab::doc::fields::{apply, field_specs, parse_number};
+use damperlab::doc::{Action, Animation, AppState, Source, Target, chart_probes};
+use damperlab::draw::chart_data::{ChartGeometry, chart_data};
+use damperlab::draw::format::{sig, with_unit};
+use damperlab::draw::motion::{displacements, display_scale, largest_motion, model_bounds};
+use damperlab::draw::scene::{self, Prim, SceneInput, Style};
+use damperlab::draw::view::{Bounds, ViewTransform};
+use damperlab::model::{Axis, C64, Model};
+use damperlab::solver::{Analysis, Method, Quantity};
+use wasm_bindgen_test::wasm_bindgen_test;
+
+fn edit(state: &AppState, target: Target, key: &str, text: &str) -> AppState {
+    state
+        .apply(Action::Edit {
+            target,
+            key: key.to_owned(),
+            text: text.to_owned(),
+        })
+        .expect("an edit always answers")
+}
+
+#[wasm_bindgen_test(unsupported = test)]
+fn first_visit_opens_the_default_model() {
+    let s = AppState::initial();
+    assert_eq!(s.source, Source::Builtin("paper-block-damper".to_owned()));
+    assert_eq!(s.file.bodies.len(), 2);
+    // The file's excitation frequency: the damper's tuning.
+    assert!((s.view.excitation_hz - 5.9974).abs() < 1e-12);
+    assert!(s.view.playing && s.view.animation == Animation::Mode);
+}
+
+#[wasm_bindgen_test(unsupported = test)]
+fn a_valid_edit_changes_the_document_and_the_results() {
+    let s = AppState::initial();
+    let before = Analysis::new(&s.model()).unwrap();
+    let t = edit(&s, Target::Spring(0), "ky", "5000");
+    assert_eq!(t.revision, s.revision + 1);
+    assert_eq!(t.document, s.document, "an edit is not a new document");
+    assert_eq!(t.file.springs[0].ky, Some(5000.0));
+    assert!(t.edit_error.is_none());
+    let after = Analysis::new(&t.model()).unwrap();
+    assert!((after.modes.omega[1] - before.modes.omega[1]).abs() > 1e-3);
+    // A decimal comma is a decimal point.
+    let u = edit(&t, Target::Body(0), "mass", "12,5");
+    assert_eq!(u.file.bodies[0].mass, 12.5);
+}
+
+#[wasm_bindgen_test(unsupported = test)]
+fn an_invalid_edit_is_refused_and_nothing_is_lost() {
+    let s = AppState::initial();
+    for (text, message) in [
+        ("-5", "ky must be ≥ 0, got -5"),
+        ("abc", "\"abc\" is not a number"),
+        ("", "enter a number"),
+        ("1e999", "is too large"),
+    ] {
+        let t = edit(&s, Target::Spring(0), "ky", text);
+        assert_eq!(t.file, s.file, "{text}: the document changed");
+        assert_eq!(
+            t.revision, s.revision,
+            "{text}: the results would recompute"
+        );
+        let e = t.edit_error.as_ref().expect("a message");
+        assert_eq!(
+            (e.target, e.key.as_str(), e.text.as_str()),
+            (Target::Spring(0), "ky", text)
+        );
+        assert!(e.message.contains(message), "{text}: {}", e.message);
+        // The next valid edit clears the message.
+        let fixed = edit(&t, Target::Spring(0), "ky", "7000");
+        assert!(fixed.edit_error.is_none());
+    }
+    // A mass of zero is refused by the model's own check, with its words.
+    let t = edit(&s, Target::Body(1), "mass", "0");
+    assert_eq!(t.edit_error.unwrap().message, "mass must be > 0, got 0");
+    // A range with "to" below "from": the analysis section's message.
+    let t = edit(&s, Target::Analysis, "f_max_hz", "0.05");
+    assert!(
+        t.edit_error
+            .unwrap()
+            .message
+            .contains("f_max_hz (0.05 Hz) must be above f_min_hz")
+    );
+}
+
+#[wasm_bindgen_test(unsupported = test)]
+fn opening_files() {
+    let s = AppState::initial();
+    let bad = s
+        .apply(Action::OpenText {
+            name: "x.json".into(),
+            text: "{ not json".into(),
+        })
+        .unwrap();
+    assert_eq!(bad.file, s.file);
+    assert!(
+        bad.notice
+            .as_deref()
+            .unwrap()
+            .contains("“x.json” was not opened")
+    );
+    assert!(bad.notice.as_deref().unwrap().contains("line 1, column 3"));
+    let text = damperlab::catalog::get("sdof").unwrap().json.to_owned();
+    let good = bad
+        .apply(Action::OpenText {
+            name: "mine.json".into(),
+            text,
+        })
+        .unwrap();
+    assert_eq!(good.source, Source::File("mine.json".into()));
+    assert_eq!(good.document, s.document + 1);
+    assert!(good.notice.is_none());
+    let back = good
+        .apply(Action::OpenBuiltin("car-bounce-pitch".into()))
+        .unwrap();
+    assert_eq!(
+        back.file.name.as_deref(),
+        Some("Car bounce and pitch (Rao)")
+    );
+    let none = back
+        .apply(Action::OpenBuiltin("nonexistent".into()))
+        .unwrap();
+    assert!(none.notice.unwrap().contains("no built-in model"));
+}
+
+#[wasm_bindgen_test(unsupported = test)]
+fn no_ops_return_none() {
+    let s = AppState::initial();
+    assert!(s.apply(Action::Select(None)).is_none());
+    assert!(s.apply(Action::SetPlaying(true)).is_none());
+    assert!(s.apply(Action::SetExcitation(f64::NAN)).is_none());
+    assert!(s.apply(Action::SetAmplitude(f64::INFINITY)).is_none());
+    assert!(s.apply(Action::DismissNotice).is_none());
+}
+
+#[wasm_bindgen_test(unsupported = test)]
+fn view_actions() {
+    let s = AppState::initial();
+    let t = s.apply(Action::SetExcitation(99.0)).unwrap();
+    assert_eq!(t.view.excitation_hz, 10.0, "clamped to the sweep");
+    let t = t.apply(Action::SetAmplitude(1.7)).unwrap();
+    assert_eq!(t.view.amplitude, 1.0);
+    let t = t.apply(Action::ToggleOutput(1)).unwrap();
+    assert_eq!(t.view.hidden, vec![1]);
+    let t = t.apply(Action::ToggleOutput(1)).unwrap();
+    assert!(t.view.hidden.is_empty());
+    let t = t
+        .apply(Action::SetQuantity(Quantity::Acceleration))
+        .unwrap();
+    assert_eq!(t.view.quantity, Quantity::Acceleration);
+    assert_eq!(
+        t.revision, s.revision,
+        "view changes do not touch the document"
+    );
+}
+
+#[wasm_bindgen_test(unsupported = test)]
+fn outputs_can_be_added_and_removed() {
+    let s = AppState::initial();
+    let t = s
+        .apply(Action::AddOutput {
+            body: 0,
+            at: Some([0.15, 0.1]),
+            axis: Axis::X,
+        })
+        .unwrap();
+    let outputs = &t.file.analysis.as_ref().unwrap().outputs;
+    assert_eq!(outputs.len(), 3);
+    assert!(
+        s.apply(Action::AddOutput {
+            body: 9,
+            at: None,
+            axis: Axis::X
+        })
+        .is_none()
+    );
+    assert!(
+        t.apply(Action::AddOutput {
+            body: 0,
+            at: Some([0.15, 0.1]),
+            axis: Axis::X
+        })
+        .is_none(),
+        "duplicate"
+    );
+    let hidden = t.apply(Action::ToggleOutput(2)).unwrap();
+    let removed = hidden.apply(Action::RemoveOutput(0)).unwrap();
+    assert_eq!(removed.file.analysis.as_ref().unwrap().outputs.len(), 2);
+    assert_eq!(
+        removed.view.hidden,
+        vec![1],
+        "hidden indices follow the removal"
+    );
+    let probes = chart_probes(&removed.model());
+    assert_eq!(probes[1].label, "block@0.15,0.1:x");
+}
+
+#[wasm_bindgen_test(unsupported = test)]
+fn fields_of_every_element_read_and_write_back() {
+    for entry in damperlab::catalog::MODELS {
+        let (file, model) = Model::from_json(entry.json).unwrap();
+        let mut targets = vec![Target::Rayleigh, Target::Analysis];
+        targets.extend((0..file.bodies.len()).map(Target::Body));
+        targets.extend((0..file.springs.len()).map(Target::Spring));
+        targets.extend((0..file.dampers.len()).map(Target::Damper));
+        targets.extend((0..file.loads.len()).map(Target::Load));
+        for target in targets {
+            let specs = field_specs(&file, &model, target);
+            assert!(
+                !specs.is_empty(),
+                "{}: {target:?} has no fields",
+                entry.slug
+            );
+            for spec in specs {
+                // Writing the shown value back leaves the model's meaning unchanged.
+                let mut copy = file.clone();
+                apply(&mut copy, &model, target, spec.key, spec.value)
+                    .unwrap_or_else(|e| panic!("{} {target:?} {}: {e}", entry.slug, spec.key));
+                let mut again = Model::check(&copy).unwrap();
+                if spec.derived {
+                    // Writing a derived inertia back makes it explicit, with the same value.
+                    let Target::Body(j) = target else {
+                        panic!("only inertias are derived")
+                    };
+                    assert_eq!(
+                        again.bodies[j].inertia_source,
+                        damperlab::model::InertiaSource::Given
+                    );
+                    again.bodies[j].inertia_source = model.bodies[j].inertia_source;
+                }
+                assert_eq!(again, model, "{} {target:?} {}", entry.slug, spec.key);
+            }
+        }
+    }
+}
+
+#[wasm_bindgen_test(unsupported = test)]
+fn derived_inertia_is_shown_and_made_explicit_by_an_edit() {
+    let (file, model) = damperlab::catalog::load("paper-block").unwrap();
+    let specs = field_specs(&file, &model, Target::Body(0));
+    let inertia = specs.iter().find(|s| s.key == "inertia").unwrap();
+    assert!(inertia.derived);
+    assert!((inertia.value - 10.0 * 0.13 / 12.0).abs() < 1e-15);
+}
+
+#[wasm_bindgen_test(unsupported = test)]
+fn numbers_as_typed() {
+    assert_eq!(parse_number(" 1.5e3 "), Ok(1500.0));
+    assert_eq!(parse_number("-0,25"), Ok(-0.25));
+    assert!(
+        parse_number("1,000.5").is_err(),
+        "a thousands comma is not a decimal comma"
+    );
+    assert!(parse_number("NaN").is_err());
+    assert!(parse_number("inf").is_err());
+}
+
+#[wasm_bindgen_test(unsupported = test)]
+fn view_transform_round_trips_fits_and_zooms_about_the_cursor() {
+    let bounds = Bounds {
+        min: [-0.2, -0.1],
+        max: [0.2, 0.3],
+    };
+    let v = ViewTransform::fit(bounds, [800.0, 400.0], 20.0);
+    // Height limits: 360 px for 0.4 m.
+    assert!((v.scale - 900.0).abs() < 1e-9);
+    let c = v.to_screen(bounds.centre());
+    assert!((c[0] - 400.0).abs() < 1e-9 && (c[1] - 200.0).abs() < 1e-9);
+    // y up in the model is down on screen.
+    assert!(v.to_screen([0.0, 0.3])[1] < v.to_screen([0.0, -0.1])[1]);
+    for p in [[0.0, 0.0], [0.13, -0.07], [-5.0, 2.0]] {
+        let back = v.to_world(v.to_screen(p));
+        assert!((back[0] - p[0]).abs() < 1e-12 && (back[1] - p[1]).abs() < 1e-12);
+    }
+    let cursor = [123.0, 77.0];
+    let under = v.to_world(cursor);
+    let z = v.zoomed_about(cursor, 2.0, v.scale);
+    assert!((z.scale - 1800.0).abs() < 1e-9);
+    let still = z.to_screen(under);
+    assert!((still[0] - cursor[0]).abs() < 1e-9 && (still[1] - cursor[1]).abs() < 1e-9);
+    let far = z.zoomed_about(cursor, 1e9, v.scale);
+    assert!(
+        (far.scale - 200.0 * v.scale).abs() < 1e-6,
+        "zoom is bounded"
+    );
+    let p = v.panned([10.0, -5.0]);
+    assert_eq!(
+        p.to_screen([0.0, 0.0]),
+        [v.origin[0] + 10.0, v.origin[1] - 5.0]
+    );
+    let (metres, px) = v.scale_bar(200.0);
+    assert_eq!(metres, 0.2);
+    assert!((px - 180.0).abs() < 1e-9);
+}
+
+fn scene_of(
+    slug: &str,
+    motion: Option<&[[f64; 3]]>,
+) -> (damperlab::draw::scene::Scene, ViewTransform) {
+    let (file, model) = damperlab::catalog::load(slug).unwrap();
+    let view = ViewTransform::fit(model_bounds(&file, &model), [800.0, 500.0], 30.0);
+    let probes = chart_probes(&model);
+    let input = SceneInput {
+        file: &file,
+        model: &model,
+        view: &view,
+        motion,
+        selection: Some(Target::Spring(2)),
+        probes: &probes,
+        size: [800.0, 500.0],
+    };
+    (scene::build(&input), view)
+}
+
+#[wasm_bindgen_test(unsupported = test)]
+fn the_scene_draws_every_element_and_clicks_find_them() {
+    let (s, view) = scene_of("paper-block-damper", None);
+    for target in [
+        Target::Body(0),
+        Target::Body(1),
+        Target::Spring(0),
+        Target::Spring(1),
+        Target::Spring(2),
+        Target::Load(0),
+    ] {
+        assert!(
+            s.items.iter().any(|i| i.target == Some(target)),
+            "{target:?} is not drawn"
+        );
+    }
+    assert!(
+        s.items
+            .iter()
+            .filter(|i| i.target == Some(Target::Spring(2)))
+            .all(|i| i.selected)
+    );
+    assert!(
+        s.items.iter().any(|i| i.style == Style::Ground),
+        "no ground hatching"
+    );
+    assert!(
+        s.items
+            .iter()
+            .any(|i| matches!(&i.prim, Prim::Text { text, .. } if text == "0.1 m")),
+        "scale bar"
+    );
+    // A click in the block, away from everything else, selects the block.
+    assert_eq!(
+        scene::hit(&s, view.to_screen([-0.08, -0.05])),
+        Some(Target::Body(0))
+    );
+    // On the left bushing.
+    assert_eq!(
+        scene::hit(&s, view.to_screen([-0.15, -0.10])),
+        Some(Target::Spring(0))
+    );
+    // On the damper's coil, between block top (0.10) and the damper's bottom (0.135).
+    assert_eq!(
+        scene::hit(&s, view.to_screen([0.0, 0.118])),
+        Some(Target::Spring(2))
+    );
+    // Empty space.
+    assert_eq!(scene::hit(&s, [2.0, 2.0]), None);
+    // The undeformed outline appears only when the model moves.
+    assert!(!s.items.iter().any(|i| i.style == Style::Ghost));
+}
+
+#[wasm_bindgen_test(unsupported = test)]
+fn moving_bodies_move_their_drawing_and_springs_follow() {
+    let still = scene_of("paper-block-damper", None).0;
+    let motion = [[0.01, 0.0, 0.0], [0.0, 0.02, 0.0]];
+    let (moved, view) = scene_of("paper-block-damper", Some(&motion));
+    assert!(moved.items.iter().any(|i| i.style == Style::Ghost));
+    let outline = |s: &damperlab::draw::scene::Scene, t| {
+        s.items
+            .iter()
+            .find(|i| i.target == Some(t) && i.style == Style::Body)
+            .map(|i| i.prim.clone())
+            .unwrap()
+    };
+    let (Prim::Polygon(a), Prim::Polygon(b)) = (
+        outline(&still, Target::Body(0)),
+        outline(&moved, Target::Body(0)),
+    ) else {
+        panic!()
+    };
+    for (p, q) in a.iter().zip(&b) {
+        assert!((q[0] - p[0] - 0.01 * view.scale).abs() < 1e-9 && (q[1] - p[1]).abs() < 1e-9);
+    }
+    // The coil's ends move with the block (0.01 right) and the damper (0.02 up).
+    let coil = |s: &damperlab::draw::scene::Scene| match s
+        .items
+        .iter()
+        .find(|i| i.target == Some(Target::Spring(2)))
+        .map(|i| i.prim.clone())
+    {
+        Some(Prim::Polyline(points)) => (points[0], *points.last().unwrap()),
+        _ => panic!("no coil"),
+    };
+    let ((a0, a1), (b0, b1)) = (coil(&still), coil(&moved));
+    assert!((b0[0] - a0[0] - 0.01 * view.scale).abs() < 1e-9);
+    assert!((b1[1] - a1[1] + 0.02 * view.scale).abs() < 1e-9);
+}
+
+#[wasm_bindgen_test(unsupported = test)]
+fn animation_motion_is_scaled_and_cycles() {
+    let (file, model) = damperlab::catalog::load("paper-block-damper").unwrap();
+    let a = Analysis::new(&model).unwrap();
+    let dofs = &a.assembly.dofs;
+    let shape: Vec<C64> = a.modes.shape(1).iter().map(|v| C64::new(*v, 0.0)).collect();
+    let scale = display_scale(&file, &model, dofs, &shape, 0.5);
+    let size = model_bounds(&file, &model).size();
+    assert!((largest_motion(&file, &model, dofs, &shape) * scale - 0.06 * size).abs() < 1e-12);
+    let at0 = displacements(&model, dofs, &shape, 0.0, scale);
+    let at_half = displacements(&model, dofs, &shape, std::f64::consts::PI, scale);
+    for (p, q) in at0.iter().zip(&at_half) {
+        for k in 0..3 {
+            assert!(
+                (p[k] + q[k]).abs() < 1e-12,
+                "half a cycle later the motion is reversed"
+            );
+        }
+    }
+    assert_eq!(
+        display_scale(&file, &model, dofs, &[C64::new(0.0, 0.0); 4], 0.5),
+        0.0
+    );
+}
+
+#[wasm_bindgen_test(unsupported = test)]
+fn chart_data_has_curves_markers_and_clips_undamped_peaks() {
+    let (_, model) = damperlab::catalog::load("two-dof-absorber").unwrap();
+    let a = Analysis::new(&model).unwrap();
+    let probes = chart_probes(&model);
+    let rows = a.assembly.probe_matrix(&model, &probes);
+    let mut freqs = damperlab::solver::sweep_frequencies(&model.sweep, &a.modes);
+    freqs.push(a.modes.frequency_hz(0)); // exactly on the pole: a resonance
+    freqs.sort_by(f64::total_cmp);
+    let r = a.response_at(
+        &model,
+        Some(&rows),
+        &freqs,
+        Quantity::Displacement,
+        Method::Auto,
+    );
+    let d = chart_data(&r, &probes, &[], &a.modes, true, 3.0);
+    assert_eq!(d.curves.len(), 2);
+    assert_eq!(d.markers.len(), 2);
+    let clip = d.clip.expect("undamped peaks are clipped");
+    for c in &d.curves {
+        assert!(
+            c.points
+                .iter()
+                .all(|p| p.amplitude.is_finite() && p.amplitude <= clip && p.amplitude >= 0.0)
+        );
+        assert!(
+            c.points.iter().any(|p| p.clipped && p.phase_deg.is_none()),
+            "the pole point is marked"
+        );
+    }
+    assert!(
+        d.y_range.0 > 0.0 && d.y_range.1 > clip,
+        "a log axis above zero, with the clip inside"
+    );
+    let hidden = chart_data(&r, &probes, &[0], &a.modes, false, 3.0);
+    assert_eq!(hidden.curves.len(), 1);
+    assert_eq!(hidden.curves[0].index, 1);
+    assert_eq!(hidden.y_range.0, 0.0);
+    // A damped model is not clipped.
+    let (_, m2) = damperlab::catalog::load("paper-block-damper").unwrap();
+    let a2 = Analysis::new(&m2).unwrap();
+    let p2 = chart_probes(&m2);
+    let r2 = a2.sweep(
+        &m2,
+        Some(&a2.assembly.probe_matrix(&m2, &p2)),
+        Quantity::Displacement,
+        Method::Auto,
+    );
+    assert!(
+        chart_data(&r2, &p2, &[], &a2.modes, true, 6.0)
+            .clip
+            .is_none()
+    );
+}
+
+#[wasm_bindgen_test(unsupported = test)]
+fn chart_geometry_maps_pixels_to_frequency() {
+    let g = ChartGeometry {
+        x_px: (80.0, 480.0),
+        f_range: (0.0, 10.0),
+    };
+    assert_eq!(g.frequency_at(280.0), 5.0);
+    assert_eq!(g.frequency_at(0.0), 0.0, "clamped");
+    assert_eq!(g.frequency_at(9999.0), 10.0);
+    assert_eq!(g.x_of(2.5), 180.0);
+}
+
+#[wasm_bindgen_test(unsupported = test)]
+fn numbers_with_units() {
+    assert_eq!(with_unit(0.00327, "m"), "3.27 mm");
+    assert_eq!(with_unit(1.278e-4, "m"), "127.8 µm");
+    assert_eq!(with_unit(2.5, "m/s²"), "2.5 m/s²");
+    assert_eq!(with_unit(0.0021, "m/s"), "2.1 mm/s");
+    assert_eq!(with_unit(0.5, "rad"), "0.5 rad");
+    assert_eq!(with_unit(3.0e-9, "rad"), "3e-9 rad");
+    assert_eq!(sig(5.99741779, 4), "5.997");
+    assert_eq!(sig(9.39957992, 4), "9.4");
+    assert_eq!(sig(1234567.0, 4), "1.235e6");
+}
