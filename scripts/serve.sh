@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
-# Runs the app. For now: the command-line analyser on the demo model (the page comes next).
+# Serves the page at http://127.0.0.1:8080/ with live rebuilds (trunk serve), installing the
+# tools first if they are missing. `trunk build --release` instead writes the static site to
+# dist/, which works from any sub-path and offline after the first visit.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 . .ci/setup.sh
-cargo run --release --locked --bin damperlab -- modes models/paper-block-damper.json
+exec trunk serve --offline --locked "$@"

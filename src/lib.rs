@@ -5,13 +5,23 @@
 //! - [`solver`]: assembly of M, K = AᵀGA and C, modes, harmonic and periodic response, damper
 //!   design (nalgebra);
 //! - [`catalog`]: the built-in models, compiled in;
+//! - [`doc`]: the page's document and view state, changed only through actions by a pure
+//!   reducer;
+//! - [`draw`]: what the page draws, as pure geometry (view transform, scene, chart data), plus
+//!   canvas renderers on wasm32;
+//! - `ui` (wasm32 only): the Yew components;
 //! - `cli` (native only): the `damperlab` command line.
+//!
+//! Dependencies point inward: `ui → draw → solver → model`, `ui → doc → model`.
 
 pub mod catalog;
 pub mod doc;
 pub mod draw;
 pub mod model;
 pub mod solver;
+
+#[cfg(target_arch = "wasm32")]
+pub mod ui;
 
 #[cfg(not(target_arch = "wasm32"))]
 pub mod cli;

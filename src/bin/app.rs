@@ -1,4 +1,4 @@
-//! The web app's entry point (built by Trunk for wasm32).
+//! The web app's entry point (built by Trunk for wasm32); the app itself is `damperlab::ui`.
 #[cfg(not(target_arch = "wasm32"))]
 fn main() {
     eprintln!("the DamperLab page runs in a browser: build it with `trunk build` (see README)");
@@ -6,4 +6,6 @@ fn main() {
 }
 
 #[cfg(target_arch = "wasm32")]
-fn main() {}
+fn main() {
+    damperlab::ui::start();
+}

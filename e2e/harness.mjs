@@ -1,0 +1,105 @@
+// Shared set-up for the browser tests and measurements: a static server for dist/ under a
+// sub-path (as on a course page), and Debian's Chromium driven by playwright-core.
+import { createServer } from "node:http";
+import { readFile } from "node:fs/promises";
+import { createRequire } from "node:module";
+import { extname, join, normalize } from "node:path";
+import { fileURLToPath } from "node:url";
+import { mkdtempSync } from "node:fs";
+import { tmpdir } from "node:os";
+
+export const ROOT = fileURLToPath(new URL("..", import.meta.url));
+export const DIST = join(ROOT, "dist");
+export const BASE_PATH = "/course/damperlab/";
+
+const TYPES = {
+  ".html": "text/html; charset=utf-8", ".js": "text/javascript", ".mjs": "text/javascript",
+  ".wasm": "application/wasm", ".css": "text/css", ".json": "application/json", ".png": "image/png",
+};
+
+/// Serves dist/ at BASE_PATH. `overrides` maps a file name to a function rewriting its text
+/// (to play a new release to the service worker).
+export async function serve(overrides = {}) {
+  const server = createServer(async (req, res) => {
+    const url = new URL(req.url, "http://localhost");
+    if (!url.pathname.startsWith(BASE_PATH)) {
+      res.writeHead(404).end("not found");
+      return;
+    }
+    let name = decodeURIComponent(url.pathname.slice(BASE_PATH.length)) || "index.html";
+    name = normalize(name).replace(/^(\.\.[/\\])+/, "");
+    try {
+      let body = await readFile(join(DIST, name));
+      if (overrides[name]) body = Buffer.from(overrides[name](body.toString("utf8")));
+      res.writeHead(200, { "content-type": TYPES[extname(name)] || "application/octet-stream", "cache-control": "no-cache" });
+      res.end(body);
+    } catch {
+      res.writeHead(404).end("not found");
+    }
+  });
+  await new Promise((resolve) => server.listen(0, "127.0.0.1", resolve));
+  const { port } = server.address();
+  return { url: `http://127.0.0.1:${port}${BASE_PATH}`, close: () => new Promise((r) => server.close(r)), overrides };
+}
+
+const require = createRequire(import.meta.url);
+function playwright() {
+  const paths = (process.env.NODE_PATH || "").split(":").filter(Boolean);
+  for (const p of paths) {
+    try { return require(join(p, "playwright-core")); } catch { /* next */ }
+  }
+  return require("playwright-core");
+}
+
+/// A fresh Chromium profile (so every run starts with no service worker or cache).
+export async function browser({ width = 1366, height = 768, scale = 1 } = {}) {
+  const { chromium } = playwright();
+  const context = await chromium.launchPersistentContext(mkdtempSync(join(tmpdir(), "damperlab-e2e-")), {
+    executablePath: process.env.CHROMIUM || "/usr/bin/chromium",
+    headless: true,
+    viewport: { width, height },
+    deviceScaleFactor: scale,
+    args: [
+      "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
+      "--disable-background-networking", "--disable-component-update", "--disable-sync",
+    ],
+  });
+  return context;
+}
+
+/// Opens the page, collecting console errors and page errors.
+export async function open(context, url) {
+  const page = context.pages()[0] || (await context.newPage());
+  const errors = [];
+  page.on("console", (m) => { if (m.type() === "error") errors.push(m.text()); });
+  page.on("pageerror", (e) => errors.push(String(e)));
+  await page.goto(url);
+  await page.waitForSelector("#modes-table tbody tr");
+  await page.waitForFunction(() => window.__damperlab && window.__damperlab.charts > 0);
+  return { page, errors };
+}
+
+/// Counts a canvas's pixels that are not white (its ink).
+export async function ink(page, selector) {
+  return page.$eval(selector, (c) => {
+    const d = c.getContext("2d").getImageData(0, 0, c.width, c.height).data;
+    let n = 0;
+    for (let i = 0; i < d.length; i += 4) if (d[i] < 245 || d[i + 1] < 245 || d[i + 2] < 245) n++;
+    return n;
+  });
+}
+
+/// A short fingerprint of a canvas's pixels.
+export async function fingerprint(page, selector) {
+  return page.$eval(selector, (c) => {
+    const d = c.getContext("2d").getImageData(0, 0, c.width, c.height).data;
+    let h = 2166136261;
+    for (let i = 0; i < d.length; i += 7) { h ^= d[i]; h = Math.imul(h, 16777619) >>> 0; }
+    return h;
+  });
+}
+
+/// The frequency column of the modes table, as numbers.
+export async function tableFrequencies(page) {
+  return page.$$eval("#modes-table tbody td.frequency", (cells) => cells.map((c) => c.textContent.trim()));
+}

@@ -1,0 +1,242 @@
+//! Strokes and fills a [`Scene`] on a 2-D canvas. The colours are chosen to read for
+//! colour-blind students (Okabe–Ito hues, and shape or dash carries the meaning as well).
+
+use wasm_bindgen::{JsCast, JsValue};
+use web_sys::{CanvasRenderingContext2d, HtmlCanvasElement};
+
+use super::scene::{Align, Item, Prim, Scene, Style};
+
+/// The colour of the selection highlight (Okabe–Ito orange).
+pub const SELECTED: &str = "#E69F00";
+
+struct Look {
+    stroke: Option<&'static str>,
+    fill: Option<&'static str>,
+    width: f64,
+    dash: &'static [f64],
+    font: &'static str,
+}
+
+fn look(style: Style) -> Look {
+    let plain = Look {
+        stroke: Some("#222"),
+        fill: None,
+        width: 1.5,
+        dash: &[],
+        font: "12px system-ui, sans-serif",
+    };
+    match style {
+        Style::Ghost => Look {
+            stroke: Some("rgba(40, 40, 40, 0.28)"),
+            width: 1.0,
+            dash: &[4.0, 3.0],
+            ..plain
+        },
+        Style::Body => Look {
+            stroke: Some("#1b3a57"),
+            fill: Some("#cfe1f2"),
+            width: 1.6,
+            ..plain
+        },
+        Style::BodyLabel => Look {
+            stroke: None,
+            fill: Some("#0d2236"),
+            font: "600 13px system-ui, sans-serif",
+            ..plain
+        },
+        Style::Spring => Look {
+            stroke: Some("#333"),
+            width: 1.6,
+            ..plain
+        },
+        Style::Bushing => Look {
+            stroke: Some("#6b4a12"),
+            fill: Some("#f3dcae"),
+            width: 1.3,
+            ..plain
+        },
+        Style::Dashpot => Look {
+            stroke: Some("#00664f"),
+            fill: Some("#cdeee3"),
+            width: 1.6,
+            ..plain
+        },
+        Style::Ground => Look {
+            stroke: Some("#555"),
+            width: 1.0,
+            ..plain
+        },
+        Style::Load => Look {
+            stroke: Some("#8e2a6b"),
+            fill: Some("#8e2a6b"),
+            width: 2.0,
+            ..plain
+        },
+        Style::LoadLabel => Look {
+            stroke: None,
+            fill: Some("#8e2a6b"),
+            font: "11px system-ui, sans-serif",
+            ..plain
+        },
+        Style::Output => Look {
+            stroke: Some("#007a5a"),
+            width: 1.4,
+            ..plain
+        },
+        Style::OutputLabel => Look {
+            stroke: None,
+            fill: Some("#005e45"),
+            font: "11px system-ui, sans-serif",
+            ..plain
+        },
+        Style::ScaleBar => Look {
+            stroke: Some("#222"),
+            fill: Some("#222"),
+            width: 1.5,
+            font: "12px system-ui, sans-serif",
+            ..plain
+        },
+    }
+}
+
+/// The canvas's 2-D context.
+pub fn context(canvas: &HtmlCanvasElement) -> Result<CanvasRenderingContext2d, JsValue> {
+    canvas
+        .get_context("2d")?
+        .ok_or_else(|| JsValue::from_str("no 2-D canvas context"))?
+        .dyn_into::<CanvasRenderingContext2d>()
+        .map_err(|_| JsValue::from_str("not a 2-D canvas context"))
+}
+
+/// Draws `scene` on `canvas`, whose backing store is `dpr` times its CSS size `size`.
+pub fn render(
+    canvas: &HtmlCanvasElement,
+    scene: &Scene,
+    size: [f64; 2],
+    dpr: f64,
+) -> Result<(), JsValue> {
+    let ctx = context(canvas)?;
+    ctx.set_transform(dpr, 0.0, 0.0, dpr, 0.0, 0.0)?;
+    ctx.set_fill_style_str("#ffffff");
+    ctx.fill_rect(0.0, 0.0, size[0], size[1]);
+    ctx.set_line_join("round");
+    ctx.set_line_cap("round");
+    for item in &scene.items {
+        draw_item(&ctx, item)?;
+    }
+    Ok(())
+}
+
+fn path(ctx: &CanvasRenderingContext2d, points: &[[f64; 2]], closed: bool) {
+    ctx.begin_path();
+    if let Some(first) = points.first() {
+        ctx.move_to(first[0], first[1]);
+        for p in &points[1..] {
+            ctx.line_to(p[0], p[1]);
+        }
+    }
+    if closed {
+        ctx.close_path();
+    }
+}
+
+fn draw_item(ctx: &CanvasRenderingContext2d, item: &Item) -> Result<(), JsValue> {
+    let l = look(item.style);
+    let dash = js_sys::Array::new();
+    for d in l.dash {
+        dash.push(&JsValue::from_f64(*d));
+    }
+    ctx.set_line_dash(&dash)?;
+    ctx.set_line_width(if item.selected {
+        l.width + 1.5
+    } else {
+        l.width
+    });
+    let stroke = if item.selected {
+        Some(SELECTED)
+    } else {
+        l.stroke
+    };
+    match &item.prim {
+        Prim::Polygon(points) => {
+            path(ctx, points, true);
+            if let Some(fill) = l.fill {
+                ctx.set_fill_style_str(fill);
+                ctx.fill();
+            }
+            if let Some(s) = stroke {
+                ctx.set_stroke_style_str(s);
+                ctx.stroke();
+            }
+        }
+        Prim::Polyline(points) => {
+            path(ctx, points, false);
+            if let Some(s) = stroke {
+                ctx.set_stroke_style_str(s);
+                ctx.stroke();
+            }
+        }
+        Prim::Circle { centre, radius } => {
+            ctx.begin_path();
+            ctx.arc(
+                centre[0],
+                centre[1],
+                radius.max(0.5),
+                0.0,
+                std::f64::consts::TAU,
+            )?;
+            if let Some(fill) = l.fill.filter(|_| item.style != Style::Load) {
+                ctx.set_fill_style_str(fill);
+                ctx.fill();
+            }
+            if let Some(s) = stroke {
+                ctx.set_stroke_style_str(s);
+                ctx.stroke();
+            }
+        }
+        Prim::Arrow { from, to } => {
+            path(ctx, &[*from, *to], false);
+            let s = stroke.unwrap_or("#222");
+            ctx.set_stroke_style_str(s);
+            ctx.stroke();
+            let (dx, dy) = (to[0] - from[0], to[1] - from[1]);
+            let length = dx.hypot(dy).max(1e-9);
+            let (ux, uy) = (dx / length, dy / length);
+            let head = 9.0f64.min(0.6 * length);
+            let base = [to[0] - ux * head, to[1] - uy * head];
+            let wing = 0.45 * head;
+            path(
+                ctx,
+                &[
+                    *to,
+                    [base[0] - uy * wing, base[1] + ux * wing],
+                    [base[0] + uy * wing, base[1] - ux * wing],
+                ],
+                true,
+            );
+            ctx.set_fill_style_str(s);
+            ctx.fill();
+        }
+        Prim::Text { at, text, align } => {
+            ctx.set_font(l.font);
+            ctx.set_text_baseline("middle");
+            ctx.set_text_align(match align {
+                Align::Centre => "center",
+                Align::Left => "left",
+            });
+            if item.style == Style::BodyLabel {
+                // A halo keeps the name readable over springs and outlines.
+                ctx.set_line_width(3.0);
+                ctx.set_stroke_style_str("rgba(255, 255, 255, 0.85)");
+                ctx.stroke_text(text, at[0], at[1])?;
+            }
+            ctx.set_fill_style_str(if item.selected {
+                "#9a5b00"
+            } else {
+                l.fill.unwrap_or("#222")
+            });
+            ctx.fill_text(text, at[0], at[1])?;
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,264 @@
+//! Draws [`ChartData`] on a canvas with plotters: amplitude (log or linear) above, phase below,
+//! a shared frequency axis, dashed markers at the natural frequencies, the excitation-frequency
+//! cursor, and a mark on every clipped point. Curves differ by dash as well as colour.
+//! Returns the plotting area's geometry so that a pointer can drag the cursor.
+
+use plotters::prelude::*;
+use plotters::series::DashedLineSeries;
+use plotters_canvas::CanvasBackend;
+use web_sys::HtmlCanvasElement;
+
+use super::chart_data::{ChartData, ChartGeometry, Curve};
+use super::format::with_unit;
+
+/// Okabe–Ito colours for curves, in order.
+pub const CURVE_COLOURS: [(u8, u8, u8); 6] = [
+    (0, 114, 178),
+    (213, 94, 0),
+    (0, 158, 115),
+    (204, 121, 167),
+    (86, 180, 233),
+    (120, 94, 240),
+];
+/// Dash pattern per curve (dash, gap) in CSS px; (0, 0) is solid.
+pub const CURVE_DASHES: [(u32, u32); 6] = [(0, 0), (9, 5), (2, 4), (14, 4), (5, 3), (1, 7)];
+
+fn colour(index: usize) -> RGBColor {
+    let (r, g, b) = CURVE_COLOURS[index % CURVE_COLOURS.len()];
+    RGBColor(r, g, b)
+}
+
+/// Draws the chart; `dpr` is the canvas backing store's pixels per CSS pixel.
+pub fn draw(
+    canvas: &HtmlCanvasElement,
+    data: &ChartData,
+    dpr: f64,
+) -> Result<ChartGeometry, String> {
+    let backend = CanvasBackend::with_canvas_object(canvas.clone())
+        .ok_or("the chart canvas has no 2-D context")?;
+    let root = backend.into_drawing_area();
+    root.fill(&WHITE).map_err(|e| e.to_string())?;
+    let px = |v: f64| (v * dpr).round() as i32;
+    let font = |size: f64| ("system-ui, sans-serif", size * dpr).into_font();
+    let (_, height) = root.dim_in_pixel();
+    let (upper, lower) = root.split_vertically(((height as f64) * 0.64) as i32);
+    let (f0, f1) = data.f_range;
+    let log = data.log;
+    let to_y = |a: f64| {
+        if log {
+            a.max(data.y_range.0).log10()
+        } else {
+            a
+        }
+    };
+    let (y0, y1) = (to_y(data.y_range.0), to_y(data.y_range.1));
+
+    let mut amp = ChartBuilder::on(&upper)
+        .margin_top(px(10.0))
+        .margin_right(px(16.0))
+        .margin_left(px(6.0))
+        .x_label_area_size(px(4.0))
+        .y_label_area_size(px(74.0))
+        .build_cartesian_2d(f0..f1, y0..y1)
+        .map_err(|e| e.to_string())?;
+    let unit = data.curves.first().map(|c| c.unit).unwrap_or("m");
+    let y_format = |v: &f64| -> String {
+        if log {
+            let rounded = v.round();
+            if (v - rounded).abs() < 1e-6 {
+                with_unit(10f64.powf(rounded), unit)
+            } else {
+                String::new()
+            }
+        } else {
+            with_unit(*v, unit)
+        }
+    };
+    let decades = ((y1 - y0).ceil() as usize).clamp(2, 12);
+    amp.configure_mesh()
+        .x_labels(0)
+        .y_labels(if log { decades + 1 } else { 6 })
+        .y_label_formatter(&y_format)
+        .y_desc(data.y_label.as_str())
+        .axis_desc_style(font(12.0))
+        .label_style(font(11.0))
+        .light_line_style(RGBColor(236, 236, 236))
+        .bold_line_style(RGBColor(215, 215, 215))
+        .draw()
+        .map_err(|e| e.to_string())?;
+    for &(mode, f) in &data.markers {
+        let style = ShapeStyle {
+            color: RGBColor(120, 120, 120).to_rgba(),
+            filled: false,
+            stroke_width: px(1.0) as u32,
+        };
+        amp.draw_series(DashedLineSeries::new(
+            vec![(f, y0), (f, y1)],
+            px(4.0),
+            px(4.0),
+            style,
+        ))
+        .map_err(|e| e.to_string())?;
+        amp.draw_series(std::iter::once(Text::new(
+            format!("f{mode}"),
+            (f, y1),
+            font(11.0).color(&RGBColor(90, 90, 90)),
+        )))
+        .map_err(|e| e.to_string())?;
+    }
+    for curve in &data.curves {
+        draw_curve(&mut amp, curve, |p| (p.f_hz, to_y(p.amplitude)), dpr)?;
+        let style = colour(curve.index).filled();
+        amp.draw_series(
+            curve
+                .points
+                .iter()
+                .filter(|p| p.clipped)
+                .map(|p| TriangleMarker::new((p.f_hz, to_y(p.amplitude)), px(4.0), style)),
+        )
+        .map_err(|e| e.to_string())?;
+    }
+    if let Some(clip) = data.clip {
+        let c = to_y(clip);
+        amp.draw_series(std::iter::once(Text::new(
+            "▲ clipped: undamped resonance",
+            (f0 + 0.01 * (f1 - f0), c),
+            font(11.0).color(&RGBColor(110, 110, 110)),
+        )))
+        .map_err(|e| e.to_string())?;
+    }
+    let cursor = ShapeStyle {
+        color: RGBColor(17, 17, 17).to_rgba(),
+        filled: false,
+        stroke_width: px(1.5) as u32,
+    };
+    amp.draw_series(LineSeries::new(
+        vec![(data.cursor_hz, y0), (data.cursor_hz, y1)],
+        cursor,
+    ))
+    .map_err(|e| e.to_string())?;
+
+    let mut phase = ChartBuilder::on(&lower)
+        .margin_right(px(16.0))
+        .margin_left(px(6.0))
+        .margin_bottom(px(4.0))
+        .x_label_area_size(px(40.0))
+        .y_label_area_size(px(74.0))
+        .build_cartesian_2d(f0..f1, -190.0..190.0)
+        .map_err(|e| e.to_string())?;
+    // Phase ticks at the quarter turns, which plotters' automatic choice would miss.
+    phase
+        .configure_mesh()
+        .y_labels(0)
+        .x_labels(10)
+        .x_label_formatter(&|v| super::format::sig(*v, 3))
+        .y_desc("phase")
+        .x_desc("frequency (Hz)")
+        .axis_desc_style(font(12.0))
+        .label_style(font(11.0))
+        .light_line_style(RGBColor(236, 236, 236))
+        .bold_line_style(RGBColor(215, 215, 215))
+        .draw()
+        .map_err(|e| e.to_string())?;
+    for tick in [-180.0, -90.0, 0.0, 90.0, 180.0] {
+        let grid = ShapeStyle {
+            color: RGBColor(215, 215, 215).to_rgba(),
+            filled: false,
+            stroke_width: 1,
+        };
+        phase
+            .draw_series(LineSeries::new(vec![(f0, tick), (f1, tick)], grid))
+            .map_err(|e| e.to_string())?;
+    }
+    {
+        let (x_range, _) = phase.plotting_area().get_pixel_range();
+        let area = phase.plotting_area();
+        for tick in [-180.0f64, -90.0, 0.0, 90.0, 180.0] {
+            let (_, y) = area.map_coordinate(&(f0, tick));
+            use plotters::style::text_anchor::{HPos, Pos, VPos};
+            let style = TextStyle::from(font(11.0)).pos(Pos::new(HPos::Right, VPos::Center));
+            let label = Text::new(format!("{tick:.0}°"), (x_range.start - px(6.0), y), style);
+            root.draw(&label).map_err(|e| e.to_string())?;
+        }
+    }
+    for curve in &data.curves {
+        // Phase jumps by 360° where it wraps: draw each continuous run on its own.
+        let mut run: Vec<(f64, f64)> = Vec::new();
+        let mut runs = Vec::new();
+        for p in &curve.points {
+            match p.phase_deg {
+                Some(d) => {
+                    if let Some(last) = run.last()
+                        && (d - last.1).abs() > 180.0
+                    {
+                        runs.push(std::mem::take(&mut run));
+                    }
+                    run.push((p.f_hz, d));
+                }
+                None => runs.push(std::mem::take(&mut run)),
+            }
+        }
+        runs.push(run);
+        for r in runs.into_iter().filter(|r| r.len() > 1) {
+            let single = Curve {
+                points: Vec::new(),
+                ..curve.clone()
+            };
+            draw_line(&mut phase, &single, r, dpr)?;
+        }
+    }
+    phase
+        .draw_series(LineSeries::new(
+            vec![(data.cursor_hz, -190.0), (data.cursor_hz, 190.0)],
+            cursor,
+        ))
+        .map_err(|e| e.to_string())?;
+    root.present().map_err(|e| e.to_string())?;
+
+    let (x_range, _) = amp.plotting_area().get_pixel_range();
+    Ok(ChartGeometry {
+        x_px: (x_range.start as f64 / dpr, x_range.end as f64 / dpr),
+        f_range: data.f_range,
+    })
+}
+
+type Cartesian<'a> = ChartContext<
+    'a,
+    CanvasBackend,
+    Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
+>;
+
+fn draw_curve(
+    chart: &mut Cartesian,
+    curve: &Curve,
+    map: impl Fn(&super::chart_data::CurvePoint) -> (f64, f64),
+    dpr: f64,
+) -> Result<(), String> {
+    let points: Vec<(f64, f64)> = curve.points.iter().map(map).collect();
+    draw_line(chart, curve, points, dpr)
+}
+
+fn draw_line(
+    chart: &mut Cartesian,
+    curve: &Curve,
+    points: Vec<(f64, f64)>,
+    dpr: f64,
+) -> Result<(), String> {
+    let style = ShapeStyle {
+        color: colour(curve.index).to_rgba(),
+        filled: false,
+        stroke_width: (2.0 * dpr).round() as u32,
+    };
+    let (dash, gap) = CURVE_DASHES[curve.index % CURVE_DASHES.len()];
+    if dash == 0 {
+        chart
+            .draw_series(LineSeries::new(points, style))
+            .map_err(|e| e.to_string())?;
+    } else {
+        let px = |v: u32| ((v as f64) * dpr).round() as i32;
+        chart
+            .draw_series(DashedLineSeries::new(points, px(dash), px(gap), style))
+            .map_err(|e| e.to_string())?;
+    }
+    Ok(())
+}

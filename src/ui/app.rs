@@ -1,0 +1,142 @@
+//! The root component: owns the reducer, derives the results, lays out the panels.
+
+use std::rc::Rc;
+
+use yew::prelude::*;
+
+use super::StateHandle;
+use super::chart_view::ChartView;
+use super::controls::AnimationControls;
+use super::header::Header;
+use super::model_view::ModelView;
+use super::modes_table::ModesTable;
+use super::properties::Properties;
+use super::results::Results;
+use super::telemetry;
+use crate::doc::{Action, AppState, chart_probes};
+use crate::model::Model;
+use crate::solver::{Analysis, Harmonic, Method, sweep_frequencies};
+
+#[component]
+pub fn App() -> Html {
+    let state: StateHandle = use_reducer(AppState::initial);
+    let revision = state.revision;
+
+    // Derived results, recomputed only when their inputs change.
+    let model = {
+        let file = state.file.clone();
+        use_memo(revision, move |_| {
+            Model::check(&file).expect("the document is always valid")
+        })
+    };
+    let analysis = {
+        let model = model.clone();
+        use_memo(revision, move |_| {
+            let start = telemetry::now();
+            let result = Analysis::new(&model).map_err(|e| e.to_string());
+            (Rc::new(result), telemetry::now() - start)
+        })
+    };
+    let probes = {
+        let model = model.clone();
+        use_memo(revision, move |_| chart_probes(&model))
+    };
+    let quantity = state.view.quantity;
+    let response = {
+        let (model, analysis, probes) = (model.clone(), analysis.clone(), probes.clone());
+        use_memo((revision, quantity), move |_| {
+            let start = telemetry::now();
+            let response = analysis.0.as_ref().as_ref().ok().map(|a| {
+                let rows = a.assembly.probe_matrix(&model, &probes);
+                let frequencies = sweep_frequencies(&model.sweep, &a.modes);
+                a.response_at(&model, Some(&rows), &frequencies, quantity, Method::Auto)
+            });
+            (Rc::new(response), telemetry::now() - start)
+        })
+    };
+    let excitation = state.view.excitation_hz;
+    let forced = {
+        let (model, analysis) = (model.clone(), analysis.clone());
+        use_memo((revision, excitation.to_bits()), move |_| {
+            Rc::new(analysis.0.as_ref().as_ref().ok().map(|a| {
+                let omega = excitation * std::f64::consts::TAU;
+                let force = a.assembly.harmonic_forces(&model).at(omega);
+                Harmonic::new(&a.assembly, &a.modes, Method::Auto).solve(omega, &force)
+            }))
+        })
+    };
+
+    // Record the solver time of each new revision for the measurement script.
+    {
+        let (analysis, response, model) = (analysis.clone(), response.clone(), model.clone());
+        let name = state.file.name.clone().unwrap_or_default();
+        use_effect_with(revision, move |_| {
+            let dofs = analysis
+                .0
+                .as_ref()
+                .as_ref()
+                .map(|a| a.assembly.len())
+                .unwrap_or(0);
+            let _ = model;
+            telemetry::recompute(&name, dofs, analysis.1 + response.1);
+        });
+    }
+
+    let results = Results {
+        key: (revision, quantity, excitation.to_bits()),
+        model,
+        analysis: analysis.0.clone(),
+        probes,
+        response: response.0.clone(),
+        forced: (*forced).clone(),
+    };
+
+    let notice = state.notice.clone().map(|text| {
+        let dismiss = {
+            let state = state.clone();
+            Callback::from(move |_| state.dispatch(Action::DismissNotice))
+        };
+        html! {
+            <div class="notice" role="alert">
+                <span>{ text }</span>
+                <button type="button" onclick={dismiss} aria-label="Dismiss this message">{ "×" }</button>
+            </div>
+        }
+    });
+    let failure = results.analysis.as_ref().as_ref().err().map(|e| {
+        html! { <div class="notice" role="alert"><span>{ format!("This model cannot be analysed: {e}") }</span></div> }
+    });
+
+    html! {
+        <ContextProvider<StateHandle> context={state.clone()}>
+            <div class="app">
+                <Header />
+                { for notice }
+                { for failure }
+                <main class="layout">
+                    <section class="panel panel-model" aria-labelledby="model-heading">
+                        <h2 id="model-heading">{ "Model" }</h2>
+                        <ModelView results={results.clone()} />
+                        <AnimationControls results={results.clone()} />
+                    </section>
+                    <section class="panel panel-modes" aria-labelledby="modes-heading">
+                        <h2 id="modes-heading">{ "Natural frequencies" }</h2>
+                        <ModesTable results={results.clone()} />
+                    </section>
+                    <section class="panel panel-chart" aria-labelledby="chart-heading">
+                        <h2 id="chart-heading">{ "Frequency response" }</h2>
+                        <ChartView results={results.clone()} />
+                    </section>
+                    <section class="panel panel-properties" aria-labelledby="properties-heading">
+                        <h2 id="properties-heading">{ "Properties" }</h2>
+                        <Properties results={results} />
+                    </section>
+                </main>
+                <footer class="footer">
+                    { "DamperLab — planar vibration and dynamic dampers. Small rotations; x(t) = Re(X e" }<sup>{ "iωt" }</sup>{ "). " }
+                    <span class="footer-hint">{ "Drag to pan, wheel to zoom, double-click to fit; click a part to edit it." }</span>
+                </footer>
+            </div>
+        </ContextProvider<StateHandle>>
+    }
+}

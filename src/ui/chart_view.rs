@@ -1,0 +1,373 @@
+//! The frequency-response chart: amplitude and phase of the outputs against frequency, with
+//! the excitation-frequency cursor (drag it, or use the arrow keys), its read-out, a legend that
+//! shows and hides outputs, and the controls for quantity, scale and outputs.
+
+use std::rc::Rc;
+
+use web_sys::{HtmlCanvasElement, HtmlElement, HtmlInputElement, HtmlSelectElement};
+use yew::prelude::*;
+
+use super::StateHandle;
+use super::results::Results;
+use super::telemetry;
+use crate::doc::Action;
+use crate::draw::chart::{CURVE_COLOURS, CURVE_DASHES};
+use crate::draw::chart_data::{ChartGeometry, chart_data, phase_deg};
+use crate::draw::format::{sig, with_unit};
+use crate::model::Axis;
+use crate::solver::Quantity;
+
+#[derive(Properties, PartialEq)]
+pub struct Props {
+    pub results: Results,
+}
+
+/// A short line in the curve's colour and dash, for the legend.
+fn swatch(index: usize) -> Html {
+    let (r, g, b) = CURVE_COLOURS[index % CURVE_COLOURS.len()];
+    let (dash, gap) = CURVE_DASHES[index % CURVE_DASHES.len()];
+    let dasharray = if dash == 0 {
+        "none".to_owned()
+    } else {
+        format!("{dash} {gap}")
+    };
+    html! {
+        <svg class="swatch" width="34" height="10" aria-hidden="true">
+            <line x1="1" y1="5" x2="33" y2="5" stroke={format!("rgb({r},{g},{b})")} stroke-width="2.5" stroke-dasharray={dasharray} />
+        </svg>
+    }
+}
+
+#[component]
+pub fn ChartView(props: &Props) -> Html {
+    let state = use_context::<StateHandle>().expect("state context");
+    let canvas_ref = use_node_ref();
+    let box_ref = use_node_ref();
+    let geometry = use_mut_ref(|| None::<ChartGeometry>);
+    let dragging = use_mut_ref(|| false);
+    let size = use_state(|| (0.0f64, 0.0f64, 1.0f64));
+    let r = &props.results;
+    let view = &state.view;
+
+    // Track the box's size (and the device pixel ratio) so that the chart redraws sharp.
+    {
+        let (box_ref, size) = (box_ref.clone(), size.clone());
+        use_effect_with((), move |_| {
+            let element = box_ref.cast::<HtmlElement>();
+            let measure = {
+                let element = element.clone();
+                move || {
+                    let Some(el) = &element else { return };
+                    let rect = el.get_bounding_client_rect();
+                    let dpr = web_sys::window()
+                        .map(|w| w.device_pixel_ratio())
+                        .unwrap_or(1.0)
+                        .max(1.0);
+                    let next = (rect.width().floor(), rect.height().floor(), dpr);
+                    if next != *size {
+                        size.set(next);
+                    }
+                }
+            };
+            measure();
+            let callback = wasm_bindgen::closure::Closure::<dyn FnMut()>::new(measure);
+            let observer = web_sys::ResizeObserver::new(wasm_bindgen::JsCast::unchecked_ref(
+                callback.as_ref(),
+            ))
+            .ok();
+            if let (Some(o), Some(el)) = (&observer, &element) {
+                o.observe(el);
+            }
+            move || {
+                if let Some(o) = observer {
+                    o.disconnect();
+                }
+                drop(callback);
+            }
+        });
+    }
+
+    let data = {
+        let (results, hidden, log, cursor) = (
+            r.clone(),
+            view.hidden.clone(),
+            view.log_scale,
+            view.excitation_hz,
+        );
+        use_memo((r.key, hidden.clone(), log, cursor.to_bits()), move |_| {
+            let analysis = results.analysis.as_ref().as_ref().ok()?;
+            let response = results.response.as_ref().as_ref()?;
+            Some(chart_data(
+                response,
+                &results.probes,
+                &hidden,
+                &analysis.modes,
+                log,
+                cursor,
+            ))
+        })
+    };
+
+    // Draw after each change of the data or the size.
+    {
+        let (canvas_ref, geometry, data) = (canvas_ref.clone(), geometry.clone(), data.clone());
+        use_effect_with((data, *size), move |(data, size)| {
+            let (w, h, dpr) = *size;
+            if let (Some(canvas), Some(data)) =
+                (canvas_ref.cast::<HtmlCanvasElement>(), data.as_ref())
+                && w > 0.0
+                && h > 0.0
+            {
+                canvas.set_width((w * dpr).round() as u32);
+                canvas.set_height((h * dpr).round() as u32);
+                let start = telemetry::now();
+                if let Ok(g) = crate::draw::chart::draw(&canvas, data, dpr) {
+                    *geometry.borrow_mut() = Some(g);
+                    telemetry::chart_drawn(telemetry::now() - start);
+                }
+            }
+        });
+    }
+
+    let set_from_x = {
+        let (state, geometry) = (state.clone(), geometry.clone());
+        Rc::new(move |x: f64| {
+            if let Some(g) = *geometry.borrow() {
+                state.dispatch(Action::SetExcitation(g.frequency_at(x)));
+            }
+        })
+    };
+    let on_down = {
+        let (set, dragging) = (set_from_x.clone(), dragging.clone());
+        Callback::from(move |e: PointerEvent| {
+            *dragging.borrow_mut() = true;
+            if let Some(t) = e.target_dyn_into::<web_sys::Element>() {
+                let _ = t.set_pointer_capture(e.pointer_id());
+            }
+            set(e.offset_x() as f64);
+        })
+    };
+    let on_move = {
+        let (set, dragging) = (set_from_x.clone(), dragging.clone());
+        Callback::from(move |e: PointerEvent| {
+            if *dragging.borrow() {
+                set(e.offset_x() as f64);
+            }
+        })
+    };
+    let on_up = {
+        let dragging = dragging.clone();
+        Callback::from(move |_: PointerEvent| *dragging.borrow_mut() = false)
+    };
+    let on_key = {
+        let state = state.clone();
+        let sweep = r.model.sweep;
+        let f = view.excitation_hz;
+        Callback::from(move |e: KeyboardEvent| {
+            let step = (sweep.f_max_hz - sweep.f_min_hz) / 200.0;
+            let big = if e.shift_key() { 10.0 } else { 1.0 };
+            let next = match e.key().as_str() {
+                "ArrowRight" | "ArrowUp" => f + step * big,
+                "ArrowLeft" | "ArrowDown" => f - step * big,
+                "Home" => sweep.f_min_hz,
+                "End" => sweep.f_max_hz,
+                _ => return,
+            };
+            e.prevent_default();
+            state.dispatch(Action::SetExcitation(next));
+        })
+    };
+
+    let on_quantity = {
+        let state = state.clone();
+        Callback::from(move |e: Event| {
+            let s: HtmlSelectElement = e.target_unchecked_into();
+            if let Some(q) = Quantity::parse(&s.value()) {
+                state.dispatch(Action::SetQuantity(q));
+            }
+        })
+    };
+    let on_log = {
+        let state = state.clone();
+        Callback::from(move |e: Event| {
+            let input: HtmlInputElement = e.target_unchecked_into();
+            state.dispatch(Action::SetLogScale(input.checked()));
+        })
+    };
+
+    // The legend, with each output's read-out at the cursor: exact, from the solve at that
+    // frequency, not interpolated between samples.
+    let analysis = r.analysis.as_ref().as_ref().ok();
+    let value_at_cursor = |probe: &crate::model::Probe| -> String {
+        match (analysis, r.forced.as_ref()) {
+            (Some(a), Some(s)) => {
+                let row = a.assembly.dofs.probe_row(&r.model.bodies, probe);
+                let w = view.excitation_hz * std::f64::consts::TAU;
+                match s.output(&row, &a.modes) {
+                    Some(x) => {
+                        let y = x * view.quantity.factor(w);
+                        let unit = view.quantity.unit(probe.axis == Axis::Rz);
+                        format!(
+                            "{}, phase {}°",
+                            with_unit(y.norm(), unit),
+                            sig(phase_deg(y), 3)
+                        )
+                    }
+                    None => "resonance: unbounded, no damping acts".to_owned(),
+                }
+            }
+            _ => "—".to_owned(),
+        }
+    };
+    let legend = r.probes.iter().enumerate().map(|(k, probe)| {
+        let shown = !view.hidden.contains(&k);
+        let toggle = {
+            let state = state.clone();
+            Callback::from(move |_| state.dispatch(Action::ToggleOutput(k)))
+        };
+        let removable = k < r.model.outputs.len() && r.model.outputs.len() > 1;
+        let remove = {
+            let state = state.clone();
+            Callback::from(move |_| state.dispatch(Action::RemoveOutput(k)))
+        };
+        html! {
+            <li class={classes!((!shown).then_some("hidden-output"))}>
+                <label>
+                    <input type="checkbox" checked={shown} onchange={toggle} aria-label={format!("Show {}", probe.label)} />
+                    { swatch(k) }
+                    <span class="readout-label">{ probe.label.clone() }</span>
+                </label>
+                if removable {
+                    <button type="button" class="link-button" onclick={remove} aria-label={format!("Remove output {}", probe.label)}>{ "remove" }</button>
+                }
+                if shown {
+                    <span class="readout-value">{ value_at_cursor(probe) }</span>
+                }
+            </li>
+        }
+    });
+    let readout = html! {
+        <div class="readout" aria-live="polite" id="chart-readout">
+            <strong>{ format!("f = {} Hz", sig(view.excitation_hz, 4)) }</strong>
+            <ul class="legend" aria-label="Outputs">{ for legend }</ul>
+        </div>
+    };
+
+    let add_output = html! { <AddOutput results={r.clone()} /> };
+    let quantity_name = view.quantity.name();
+    html! {
+        <div class="chart">
+            <div class="chart-controls">
+                <label>{ "quantity " }
+                    <select id="quantity" onchange={on_quantity}>
+                        <option value="disp" selected={quantity_name == "disp"}>{ "displacement" }</option>
+                        <option value="vel" selected={quantity_name == "vel"}>{ "velocity" }</option>
+                        <option value="acc" selected={quantity_name == "acc"}>{ "acceleration" }</option>
+                    </select>
+                </label>
+                <label><input type="checkbox" id="log-scale" checked={view.log_scale} onchange={on_log} />{ " log amplitude" }</label>
+            </div>
+            <div class="chart-box" ref={box_ref}>
+                <canvas ref={canvas_ref} id="chart-canvas" class="chart-canvas" tabindex="0" role="img"
+                    aria-label="Frequency response: amplitude and phase against frequency. Drag, or use the arrow keys, to move the excitation frequency."
+                    onpointerdown={on_down} onpointermove={on_move} onpointerup={on_up} onkeydown={on_key} />
+            </div>
+            <div class="chart-side">
+                { readout }
+                { add_output }
+            </div>
+        </div>
+    }
+}
+
+#[derive(Properties, PartialEq)]
+struct AddProps {
+    results: Results,
+}
+
+/// A small form that adds an output: body, axis, and optionally a point.
+#[component]
+fn AddOutput(props: &AddProps) -> Html {
+    let state = use_context::<StateHandle>().expect("state context");
+    let body = use_state(|| 0usize);
+    let axis = use_state(|| Axis::Y);
+    let point = use_state(String::new);
+    let message = use_state(|| None::<String>);
+    let model = &props.results.model;
+    let on_body = {
+        let body = body.clone();
+        Callback::from(move |e: Event| {
+            let s: HtmlSelectElement = e.target_unchecked_into();
+            body.set(s.value().parse().unwrap_or(0));
+        })
+    };
+    let on_axis = {
+        let axis = axis.clone();
+        Callback::from(move |e: Event| {
+            let s: HtmlSelectElement = e.target_unchecked_into();
+            axis.set(Axis::parse(&s.value()).unwrap_or(Axis::Y));
+        })
+    };
+    let on_point = {
+        let point = point.clone();
+        Callback::from(move |e: InputEvent| {
+            let input: HtmlInputElement = e.target_unchecked_into();
+            point.set(input.value());
+        })
+    };
+    let on_add = {
+        let (state, body, axis, point, message) = (
+            state.clone(),
+            body.clone(),
+            axis.clone(),
+            point.clone(),
+            message.clone(),
+        );
+        Callback::from(move |e: SubmitEvent| {
+            e.prevent_default();
+            let text = point.trim().to_owned();
+            let at = if text.is_empty() {
+                None
+            } else {
+                // "x; y" lets a decimal comma be used: "0,5; 0,1".
+                let separator = if text.contains(';') { ';' } else { ',' };
+                let parsed = text.split_once(separator).and_then(|(x, y)| {
+                    let x = crate::doc::fields::parse_number(x).ok()?;
+                    let y = crate::doc::fields::parse_number(y).ok()?;
+                    Some([x, y])
+                });
+                match parsed {
+                    Some(p) => Some(p),
+                    None => {
+                        message.set(Some(format!(
+                            "point “{text}” should be x, y in metres, e.g. 0, 0.1"
+                        )));
+                        return;
+                    }
+                }
+            };
+            message.set(None);
+            state.dispatch(Action::AddOutput {
+                body: *body,
+                at,
+                axis: *axis,
+            });
+        })
+    };
+    html! {
+        <form class="add-output" onsubmit={on_add} aria-label="Add an output">
+            <span class="small">{ "add output:" }</span>
+            <select aria-label="Body" onchange={on_body}>
+                { for model.bodies.iter().enumerate().map(|(i, b)| html! { <option value={i.to_string()} selected={*body == i}>{ b.id.clone() }</option> }) }
+            </select>
+            <select aria-label="Axis" onchange={on_axis}>
+                { for Axis::ALL.iter().map(|a| html! { <option value={a.name()} selected={*axis == *a}>{ a.name() }</option> }) }
+            </select>
+            <input type="text" inputmode="decimal" placeholder="at x, y (centre)" aria-label="Point x, y in metres (empty: the centre)" value={(*point).clone()} oninput={on_point} />
+            <button type="submit" class="button">{ "add" }</button>
+            if let Some(m) = &*message {
+                <p class="field-error" role="alert">{ m.clone() }</p>
+            }
+        </form>
+    }
+}

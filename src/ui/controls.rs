@@ -1,0 +1,71 @@
+//! Animation controls: what to animate (a mode or the forced response), play/pause, amplitude.
+
+use web_sys::HtmlInputElement;
+use yew::prelude::*;
+
+use super::StateHandle;
+use super::results::Results;
+use crate::doc::{Action, Animation};
+use crate::draw::format::sig;
+
+#[derive(Properties, PartialEq)]
+pub struct Props {
+    pub results: Results,
+}
+
+#[component]
+pub fn AnimationControls(props: &Props) -> Html {
+    let state = use_context::<StateHandle>().expect("state context");
+    let view = &state.view;
+    let mode_text = match props.results.analysis.as_ref() {
+        Ok(a) if view.mode < a.modes.len() => {
+            let f = a.modes.frequency_hz(view.mode);
+            if a.modes.rigid[view.mode] {
+                format!("mode {} (rigid body)", view.mode + 1)
+            } else {
+                format!("mode {} at {} Hz", view.mode + 1, sig(f, 4))
+            }
+        }
+        _ => "no mode".to_owned(),
+    };
+    let set = |a: Animation| {
+        let state = state.clone();
+        Callback::from(move |_| state.dispatch(Action::SetAnimation(a)))
+    };
+    let toggle = {
+        let state = state.clone();
+        let playing = view.playing;
+        Callback::from(move |_| state.dispatch(Action::SetPlaying(!playing)))
+    };
+    let amplitude = {
+        let state = state.clone();
+        Callback::from(move |e: InputEvent| {
+            let input: HtmlInputElement = e.target_unchecked_into();
+            if let Ok(v) = input.value().parse::<f64>() {
+                state.dispatch(Action::SetAmplitude(v / 100.0));
+            }
+        })
+    };
+    html! {
+        <div class="controls" role="group" aria-label="Animation">
+            <fieldset class="animate-what">
+                <legend class="visually-hidden">{ "Animate" }</legend>
+                <label>
+                    <input type="radio" name="animate" checked={view.animation == Animation::Mode} onchange={set(Animation::Mode)} />
+                    { format!(" {mode_text}") }
+                </label>
+                <label>
+                    <input type="radio" name="animate" id="animate-forced" checked={view.animation == Animation::Forced} onchange={set(Animation::Forced)} />
+                    { format!(" forced response at {} Hz", sig(view.excitation_hz, 4)) }
+                </label>
+            </fieldset>
+            <button type="button" id="play-pause" class="button" onclick={toggle} aria-pressed={(!view.playing).to_string()}>
+                { if view.playing { "❚❚ Pause" } else { "▶ Play" } }
+            </button>
+            <label class="amplitude">
+                { "amplitude " }
+                <input type="range" id="amplitude" min="0" max="100" step="1" value={format!("{:.0}", view.amplitude * 100.0)} oninput={amplitude} />
+            </label>
+        </div>
+    }
+}

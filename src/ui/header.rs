@@ -1,0 +1,140 @@
+//! The title bar and the model menu: the built-in models, open a JSON file, download the
+//! current model as JSON.
+
+use wasm_bindgen::{JsCast, JsValue};
+use web_sys::{HtmlInputElement, HtmlSelectElement};
+use yew::prelude::*;
+
+use super::StateHandle;
+use crate::catalog;
+use crate::doc::{Action, Source};
+use crate::model::ModelFile;
+
+/// The built-in models' slugs and names, for the menu.
+fn menu() -> Vec<(&'static str, String)> {
+    catalog::MODELS
+        .iter()
+        .map(|e| {
+            let name = ModelFile::from_json(e.json)
+                .ok()
+                .and_then(|f| f.name)
+                .unwrap_or_else(|| e.slug.to_owned());
+            (e.slug, name)
+        })
+        .collect()
+}
+
+/// Offers `text` as a download named `name`.
+fn download(name: &str, text: &str) -> Result<(), JsValue> {
+    let window = web_sys::window().ok_or("no window")?;
+    let document = window.document().ok_or("no document")?;
+    let parts = js_sys::Array::of1(&JsValue::from_str(text));
+    let options = web_sys::BlobPropertyBag::new();
+    options.set_type("application/json");
+    let blob = web_sys::Blob::new_with_str_sequence_and_options(&parts, &options)?;
+    let url = web_sys::Url::create_object_url_with_blob(&blob)?;
+    let a: web_sys::HtmlAnchorElement = document
+        .create_element("a")?
+        .dyn_into()
+        .map_err(|_| "not an anchor")?;
+    a.set_href(&url);
+    a.set_download(name);
+    a.click();
+    web_sys::Url::revoke_object_url(&url)?;
+    Ok(())
+}
+
+/// A file name from a model's name: `Vibration block` → `vibration-block.json`.
+pub fn file_name(name: &str) -> String {
+    let slug: String = name
+        .chars()
+        .map(|c| {
+            if c.is_alphanumeric() {
+                c.to_ascii_lowercase()
+            } else {
+                '-'
+            }
+        })
+        .collect::<String>()
+        .split('-')
+        .filter(|s| !s.is_empty())
+        .collect::<Vec<_>>()
+        .join("-");
+    format!("{}.json", if slug.is_empty() { "model" } else { &slug })
+}
+
+#[component]
+pub fn Header() -> Html {
+    let state = use_context::<StateHandle>().expect("state context");
+    let entries = use_memo((), |_| menu());
+    let selected = match &state.source {
+        Source::Builtin(slug) => slug.clone(),
+        Source::File(_) => String::new(),
+    };
+
+    let on_select = {
+        let state = state.clone();
+        Callback::from(move |e: Event| {
+            let select: HtmlSelectElement = e.target_unchecked_into();
+            let slug = select.value();
+            if !slug.is_empty() {
+                state.dispatch(Action::OpenBuiltin(slug));
+            }
+        })
+    };
+    let on_open = {
+        let state = state.clone();
+        Callback::from(move |e: Event| {
+            let input: HtmlInputElement = e.target_unchecked_into();
+            let Some(file) = input.files().and_then(|list| list.get(0)) else {
+                return;
+            };
+            let name = file.name();
+            let state = state.clone();
+            // Let the same file be chosen again after an edit.
+            input.set_value("");
+            wasm_bindgen_futures::spawn_local(async move {
+                let text = wasm_bindgen_futures::JsFuture::from(file.text()).await;
+                match text.ok().and_then(|t| t.as_string()) {
+                    Some(text) => state.dispatch(Action::OpenText { name, text }),
+                    None => state.dispatch(Action::OpenText {
+                        name,
+                        text: String::new(),
+                    }),
+                }
+            });
+        })
+    };
+    let on_download = {
+        let state = state.clone();
+        Callback::from(move |_| {
+            let name = file_name(state.file.name.as_deref().unwrap_or("model"));
+            let _ = download(&name, &state.file.to_json());
+        })
+    };
+    let source = match &state.source {
+        Source::Builtin(_) => String::new(),
+        Source::File(name) => format!("from {name}"),
+    };
+
+    html! {
+        <header class="top">
+            <h1 class="brand">{ "DamperLab" }</h1>
+            <div class="model-menu">
+                <label for="model-select">{ "Model" }</label>
+                <select id="model-select" onchange={on_select} aria-label="Built-in model">
+                    if selected.is_empty() {
+                        <option value="" selected=true>{ state.file.name.clone().unwrap_or_else(|| "Opened model".to_owned()) }</option>
+                    }
+                    { for entries.iter().map(|(slug, name)| html! {
+                        <option value={*slug} selected={selected == *slug}>{ name.clone() }</option>
+                    }) }
+                </select>
+                <label class="button" for="open-file">{ "Open…" }</label>
+                <input id="open-file" class="visually-hidden" type="file" accept=".json,application/json" onchange={on_open} />
+                <button type="button" class="button" onclick={on_download}>{ "Download JSON" }</button>
+                <span class="source">{ source }</span>
+            </div>
+        </header>
+    }
+}

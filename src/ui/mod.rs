@@ -1,0 +1,51 @@
+//! The page: Yew components over the pure state of [`crate::doc`] and the drawing of
+//! [`crate::draw`]. One reducer holds the document and view; results are derived with
+//! `use_memo` keyed on the document's revision, so they are never stale; canvas drawing
+//! happens in effects and animation frames.
+
+mod app;
+mod chart_view;
+mod controls;
+mod header;
+mod model_view;
+mod modes_table;
+mod properties;
+mod results;
+mod telemetry;
+
+use std::rc::Rc;
+
+use yew::prelude::*;
+
+use crate::doc::{Action, AppState};
+
+/// Mounts the app on the page's `#app` element (the body if there is none).
+pub fn start() {
+    let root = web_sys::window()
+        .and_then(|w| w.document())
+        .and_then(|d| d.get_element_by_id("app"));
+    match root {
+        Some(root) => {
+            // Replace the "Loading…" placeholder.
+            root.set_inner_html("");
+            yew::Renderer::<app::App>::with_root(root).render()
+        }
+        None => yew::Renderer::<app::App>::new().render(),
+    };
+}
+
+/// The Yew face of the pure reducer: an action that changes nothing returns the same `Rc`,
+/// which spares a re-render.
+impl Reducible for AppState {
+    type Action = Action;
+
+    fn reduce(self: Rc<Self>, action: Action) -> Rc<Self> {
+        match self.apply(action) {
+            Some(next) => Rc::new(next),
+            None => self,
+        }
+    }
+}
+
+/// The state handle shared by context.
+pub type StateHandle = UseReducerHandle<AppState>;

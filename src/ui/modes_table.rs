@@ -1,0 +1,71 @@
+//! The natural-frequency table: f, ζ and the dominant motion of each mode; a row selects the
+//! mode for the animation.
+
+use yew::prelude::*;
+
+use super::StateHandle;
+use super::results::Results;
+use crate::doc::{Action, Animation};
+use crate::draw::format::sig;
+use crate::solver::modes::describe;
+
+#[derive(Properties, PartialEq)]
+pub struct Props {
+    pub results: Results,
+}
+
+#[component]
+pub fn ModesTable(props: &Props) -> Html {
+    let state = use_context::<StateHandle>().expect("state context");
+    let Ok(analysis) = props.results.analysis.as_ref() else {
+        return html! { <p class="muted">{ "No modes: the model could not be analysed." }</p> };
+    };
+    let modes = &analysis.modes;
+    let proportional = modes.proportional;
+    let rows = (0..modes.len()).map(|i| {
+        let selected = state.view.mode == i && state.view.animation == Animation::Mode;
+        let onclick = {
+            let state = state.clone();
+            Callback::from(move |_| {
+                state.dispatch(Action::SelectMode(i));
+                state.dispatch(Action::SetAnimation(Animation::Mode));
+            })
+        };
+        let d = modes.damping[i];
+        let zeta = match (modes.rigid[i], d.ratio, d.overdamped) {
+            (true, _, _) => "—".to_owned(),
+            (_, Some(z), _) => format!("{} %", sig(100.0 * z, 3)),
+            (_, None, true) => "overdamped".to_owned(),
+            _ => "—".to_owned(),
+        };
+        let frequency = if modes.rigid[i] { "0 (rigid)".to_owned() } else { sig(modes.frequency_hz(i), 4) };
+        html! {
+            <tr class={classes!(selected.then_some("selected"), modes.rigid[i].then_some("rigid"))}
+                data-mode={(i + 1).to_string()}>
+                <td>
+                    <button type="button" class="row-button" onclick={onclick} aria-pressed={selected.to_string()}
+                        aria-label={format!("Animate mode {}", i + 1)}>{ i + 1 }</button>
+                </td>
+                <td class="num frequency">{ frequency }</td>
+                <td class="num">{ zeta }</td>
+                <td class="motion">{ describe(&analysis.assembly, modes, i) }</td>
+            </tr>
+        }
+    });
+    html! {
+        <div class="modes">
+            <table class="modes-table" id="modes-table">
+                <thead>
+                    <tr><th scope="col">{ "mode" }</th><th scope="col" class="num">{ "f (Hz)" }</th><th scope="col" class="num">{ "ζ" }</th><th scope="col">{ "motion" }</th></tr>
+                </thead>
+                <tbody>{ for rows }</tbody>
+            </table>
+            <p class="muted small">
+                { if proportional { "Rayleigh damping: ζ = α/(2ω) + βω/2." } else { "With dashpots: ζ from the state-space eigenvalues." } }
+                if modes.rigid_count() > 0 {
+                    { format!(" {} rigid-body mode(s): the model is free to move that way.", modes.rigid_count()) }
+                }
+            </p>
+        </div>
+    }
+}

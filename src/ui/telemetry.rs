@@ -1,0 +1,84 @@
+//! Figures the measurement scripts read from the page (`window.__damperlab`): the time of each
+//! recompute and when the first chart was drawn. Written only from effects.
+
+use wasm_bindgen::JsValue;
+
+fn store() -> Option<js_sys::Object> {
+    let window = web_sys::window()?;
+    let key = JsValue::from_str("__damperlab");
+    let existing = js_sys::Reflect::get(&window, &key)
+        .ok()
+        .filter(|v| v.is_object());
+    match existing {
+        Some(v) => Some(v.into()),
+        None => {
+            let o = js_sys::Object::new();
+            js_sys::Reflect::set(&o, &JsValue::from_str("recomputes"), &js_sys::Array::new())
+                .ok()?;
+            js_sys::Reflect::set(&window, &key, &o).ok()?;
+            Some(o)
+        }
+    }
+}
+
+/// Milliseconds since navigation.
+pub fn now() -> f64 {
+    web_sys::window()
+        .and_then(|w| w.performance())
+        .map(|p| p.now())
+        .unwrap_or(0.0)
+}
+
+/// Records one recompute: the model's name, its DOF count and the solver time (ms).
+pub fn recompute(name: &str, dofs: usize, ms: f64) {
+    let Some(o) = store() else { return };
+    let Ok(list) = js_sys::Reflect::get(&o, &JsValue::from_str("recomputes")) else {
+        return;
+    };
+    let entry = js_sys::Object::new();
+    let _ = js_sys::Reflect::set(&entry, &"model".into(), &JsValue::from_str(name));
+    let _ = js_sys::Reflect::set(&entry, &"dofs".into(), &JsValue::from_f64(dofs as f64));
+    let _ = js_sys::Reflect::set(&entry, &"ms".into(), &JsValue::from_f64(ms));
+    if let Ok(list) = list.dyn_into::<js_sys::Array>() {
+        list.push(&entry);
+    }
+}
+
+use wasm_bindgen::JsCast;
+
+/// Records a chart drawing: the first one's time since navigation, and each one's duration.
+pub fn chart_drawn(ms: f64) {
+    let Some(o) = store() else { return };
+    let first = JsValue::from_str("firstChartMs");
+    if js_sys::Reflect::get(&o, &first)
+        .map(|v| v.is_undefined())
+        .unwrap_or(true)
+    {
+        let _ = js_sys::Reflect::set(&o, &first, &JsValue::from_f64(now()));
+    }
+    let _ = js_sys::Reflect::set(
+        &o,
+        &JsValue::from_str("lastChartDrawMs"),
+        &JsValue::from_f64(ms),
+    );
+    let count = js_sys::Reflect::get(&o, &JsValue::from_str("charts"))
+        .ok()
+        .and_then(|v| v.as_f64())
+        .unwrap_or(0.0);
+    let _ = js_sys::Reflect::set(
+        &o,
+        &JsValue::from_str("charts"),
+        &JsValue::from_f64(count + 1.0),
+    );
+}
+
+/// Counts animation frames drawn (the browser test reads it to see the loop run and stop).
+pub fn frame_drawn() {
+    let Some(o) = store() else { return };
+    let key = JsValue::from_str("frames");
+    let count = js_sys::Reflect::get(&o, &key)
+        .ok()
+        .and_then(|v| v.as_f64())
+        .unwrap_or(0.0);
+    let _ = js_sys::Reflect::set(&o, &key, &JsValue::from_f64(count + 1.0));
+}
