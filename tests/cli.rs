@@ -238,3 +238,13 @@ fn exit_codes_and_messages() {
     assert_eq!(code, 0);
     assert!(out.contains("design-damper"));
 }
+
+#[test]
+fn example_chain_is_a_valid_model() {
+    let (code, out, _) = damperlab(&["example-chain", "30", "--dashpots"]);
+    assert_eq!(code, 0);
+    let (_, model) = damperlab::model::Model::from_json(&out).unwrap();
+    assert_eq!(model.bodies.len(), 30);
+    assert_eq!(model.dampers.len(), 10);
+    assert_eq!(damperlab(&["example-chain", "0"]).0, 2);
+}

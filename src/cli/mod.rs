@@ -56,6 +56,18 @@ enum Command {
     /// Size a dynamic damper for a mode or an excitation frequency.
     #[command(name = "design-damper")]
     DesignDamper(DamperArgs),
+    /// Print the generated benchmark model: a planar chain of N bodies (JSON).
+    #[command(name = "example-chain")]
+    ExampleChain(ChainArgs),
+}
+
+#[derive(Args, Debug)]
+struct ChainArgs {
+    /// Number of bodies (1 to 500).
+    bodies: usize,
+    /// Add a coil dashpot on every third body (non-proportional damping).
+    #[arg(long)]
+    dashpots: bool,
 }
 
 #[derive(Args, Debug)]
@@ -193,6 +205,16 @@ where
         Command::Periodic(a) => periodic(a),
         Command::Matrices(a) => matrices(a),
         Command::DesignDamper(a) => damper(a),
+        Command::ExampleChain(a) => {
+            if (1..=crate::model::check::MAX_BODIES).contains(&a.bodies) {
+                Ok(crate::catalog::generated_chain(a.bodies, a.dashpots).to_json())
+            } else {
+                Err(Failure::usage(format!(
+                    "the chain needs 1 to {} bodies",
+                    crate::model::check::MAX_BODIES
+                )))
+            }
+        }
     };
     match result {
         Ok(text) => {

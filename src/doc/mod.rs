@@ -112,7 +112,10 @@ pub enum Action {
 impl AppState {
     /// The state a first visit opens on: the default built-in model.
     pub fn initial() -> AppState {
-        let (file, model) = catalog::load(catalog::DEFAULT).expect("the built-in models are valid");
+        // (`unreachable!` rather than `expect`, which would link the error's Debug into the page.)
+        let Ok((file, model)) = catalog::load(catalog::DEFAULT) else {
+            unreachable!("the built-in models are valid")
+        };
         AppState::with_model(
             file,
             &model,
@@ -143,7 +146,10 @@ impl AppState {
 
     /// The checked model of the document (it always checks).
     pub fn model(&self) -> Model {
-        Model::check(&self.file).expect("the document is always valid")
+        match Model::check(&self.file) {
+            Ok(model) => model,
+            Err(_) => unreachable!("the document is always valid"),
+        }
     }
 
     /// The state after `action`, or `None` when nothing changes (so that the page need not

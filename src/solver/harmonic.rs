@@ -332,18 +332,20 @@ impl<'a> Harmonic<'a> {
         omega: f64,
         s: impl Fn(usize, usize) -> C64,
         t: impl Fn(usize) -> C64,
-    ) -> Option<DVector<C64>> {
+    ) -> Option<Vec<C64>> {
         let r = self.g.len();
         let iw = C64::new(0.0, omega);
-        let mut system = DMatrix::<C64>::identity(r, r);
-        let mut rhs = DVector::<C64>::zeros(r);
+        let mut system = vec![C64::new(0.0, 0.0); r * r];
+        let mut rhs = vec![C64::new(0.0, 0.0); r];
         for a in 0..r {
-            rhs[a] = iw * self.g[a] * t(a);
+            let scale = iw * self.g[a];
+            rhs[a] = scale * t(a);
             for b in 0..r {
-                system[(a, b)] += iw * self.g[a] * s(a.min(b), a.max(b));
+                system[a * r + b] = scale * s(a.min(b), a.max(b));
             }
+            system[a * r + a] += 1.0;
         }
-        system.lu().solve(&rhs)
+        solve_small(&mut system, &mut rhs, r).then_some(rhs)
     }
 
     /// Solves the modal equations at ω for modal forces `p` into `q`: the decoupled part, then
@@ -485,12 +487,23 @@ impl<'a> Harmonic<'a> {
             if !on_pole.is_empty() {
                 resonant.push((col, on_pole));
             }
-            for i in 0..n {
-                q_re[(i, col)] = q[i].re;
-                q_im[(i, col)] = q[i].im;
-                if r > 0 && self.coupled[i] {
-                    iz_re[(i, col)] = inv_z[i].re;
-                    iz_im[(i, col)] = inv_z[i].im;
+            let column = col * n..(col + 1) * n;
+            for ((re, im), v) in q_re.as_mut_slice()[column.clone()]
+                .iter_mut()
+                .zip(&mut q_im.as_mut_slice()[column.clone()])
+                .zip(&q)
+            {
+                (*re, *im) = (v.re, v.im);
+            }
+            if r > 0 {
+                let (zr, zi) = (
+                    &mut iz_re.as_mut_slice()[column.clone()],
+                    &mut iz_im.as_mut_slice()[column],
+                );
+                for i in 0..n {
+                    if self.coupled[i] {
+                        (zr[i], zi[i]) = (inv_z[i].re, inv_z[i].im);
+                    }
                 }
             }
         }
@@ -561,23 +574,31 @@ impl<'a> Harmonic<'a> {
         let (s_re, s_im) = (&products * iz_re, &products * iz_im);
         let (t_re, t_im) = (&self.v * &*q_re, &self.v * &*q_im);
         let pair_index = |a: usize, b: usize| a * r - a * (a + 1) / 2 + b;
+        let np = pairs.len();
         let mut y_re = DMatrix::zeros(r, nf);
         let mut y_im = DMatrix::zeros(r, nf);
         let mut singular = Vec::new();
+        // Flat column-major slices: these loops run for every frequency.
+        let (sr, si, tr, ti) = (
+            s_re.as_slice(),
+            s_im.as_slice(),
+            t_re.as_slice(),
+            t_im.as_slice(),
+        );
         for (col, &omega) in omegas.iter().enumerate() {
             if omega == 0.0 || direct_columns.contains(&col) {
                 continue;
             }
             let s = |a: usize, b: usize| {
-                let k = pair_index(a, b);
-                C64::new(s_re[(k, col)], s_im[(k, col)])
+                let k = col * np + pair_index(a, b);
+                C64::new(sr[k], si[k])
             };
-            let t = |a: usize| C64::new(t_re[(a, col)], t_im[(a, col)]);
+            let t = |a: usize| C64::new(tr[col * r + a], ti[col * r + a]);
             match self.woodbury_core(omega, s, t) {
                 Some(y) => {
-                    for a in 0..r {
-                        y_re[(a, col)] = y[a].re;
-                        y_im[(a, col)] = y[a].im;
+                    for (a, v) in y.iter().enumerate() {
+                        y_re[(a, col)] = v.re;
+                        y_im[(a, col)] = v.im;
                     }
                 }
                 // A singular capacitance matrix: that frequency is solved directly.
@@ -586,17 +607,107 @@ impl<'a> Harmonic<'a> {
         }
         let vt = self.v.transpose();
         let (w_re, w_im) = (&vt * &y_re, &vt * &y_im);
-        for col in 0..nf {
-            for i in 0..n {
-                let z = C64::new(iz_re[(i, col)], iz_im[(i, col)]);
-                if z == C64::new(0.0, 0.0) {
-                    continue;
-                }
-                let c = z * C64::new(w_re[(i, col)], w_im[(i, col)]);
-                q_re[(i, col)] -= c.re;
-                q_im[(i, col)] -= c.im;
+        let (zr, zi, wr, wi) = (
+            iz_re.as_slice(),
+            iz_im.as_slice(),
+            w_re.as_slice(),
+            w_im.as_slice(),
+        );
+        let (qr, qi) = (q_re.as_mut_slice(), q_im.as_mut_slice());
+        for k in 0..n * nf {
+            if zr[k] == 0.0 && zi[k] == 0.0 {
+                continue;
             }
+            let c = C64::new(zr[k], zi[k]) * C64::new(wr[k], wi[k]);
+            qr[k] -= c.re;
+            qi[k] -= c.im;
         }
         singular
+    }
+}
+
+/// Solves the r × r complex system `m x = b` (row-major `m`; `b` becomes `x`) by Gaussian
+/// elimination with partial pivoting. `false` when it is singular. The Woodbury systems are
+/// small (one row per dashpot component) and solved at every frequency, so this stays off
+/// nalgebra's generic LU, which is several times slower in the page's size-optimised build.
+fn solve_small(m: &mut [C64], b: &mut [C64], r: usize) -> bool {
+    let largest = m.iter().fold(0.0f64, |a, c| a.max(c.norm()));
+    for k in 0..r {
+        let (mut p, mut best) = (k, m[k * r + k].norm());
+        for i in k + 1..r {
+            let v = m[i * r + k].norm();
+            if v > best {
+                (p, best) = (i, v);
+            }
+        }
+        if best <= 1e-14 * largest || best == 0.0 {
+            return false;
+        }
+        if p != k {
+            for j in 0..r {
+                m.swap(k * r + j, p * r + j);
+            }
+            b.swap(k, p);
+        }
+        let inv = m[k * r + k].inv();
+        for i in k + 1..r {
+            let f = m[i * r + k] * inv;
+            if f == C64::new(0.0, 0.0) {
+                continue;
+            }
+            for j in k..r {
+                let u = m[k * r + j];
+                m[i * r + j] -= f * u;
+            }
+            let bk = b[k];
+            b[i] -= f * bk;
+        }
+    }
+    for k in (0..r).rev() {
+        let mut sum = b[k];
+        for j in k + 1..r {
+            sum -= m[k * r + j] * b[j];
+        }
+        b[k] = sum / m[k * r + k];
+    }
+    true
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn small_solve_matches_nalgebra() {
+        let r = 5;
+        let m: Vec<C64> = (0..r * r)
+            .map(|k| {
+                C64::new(
+                    ((k * 7) % 5) as f64 - 2.0 + if k % (r + 1) == 0 { 4.0 } else { 0.0 },
+                    ((k * 3) % 4) as f64 - 1.5,
+                )
+            })
+            .collect();
+        let b: Vec<C64> = (0..r).map(|k| C64::new(k as f64, 1.0 - k as f64)).collect();
+        let reference = DMatrix::from_row_slice(r, r, &m)
+            .lu()
+            .solve(&DVector::from_column_slice(&b))
+            .unwrap();
+        let (mut mm, mut x) = (m.clone(), b.clone());
+        assert!(solve_small(&mut mm, &mut x, r));
+        for (a, b) in x.iter().zip(reference.iter()) {
+            assert!((a - b).norm() < 1e-12, "{a} vs {b}");
+        }
+        let mut singular = vec![
+            C64::new(1.0, 0.0),
+            C64::new(2.0, 0.0),
+            C64::new(2.0, 0.0),
+            C64::new(4.0, 0.0),
+        ];
+        assert!(!solve_small(
+            &mut singular,
+            &mut [C64::new(1.0, 0.0), C64::new(1.0, 0.0)],
+            2
+        ));
     }
 }

@@ -1,6 +1,8 @@
 //! Eigenvalues of a real square matrix: Hessenberg reduction (nalgebra), then the implicit
 //! double-shift QR iteration of Francis on the active window only (the algorithm of EISPACK's
-//! `hqr`), with exceptional shifts after 10 and 20 iterations without deflation.
+//! `hqr`), with exceptional shifts after 10 and 20 iterations without deflation. The iteration
+//! works on a flat column-major slice, so it stays fast in the page's size-optimised build,
+//! where indexing through nalgebra's generic views is several times slower.
 //!
 //! Why not nalgebra's `Schur`: it accumulates Q or at least updates the whole matrix on every
 //! sweep (about three times the work when only eigenvalues are wanted), its eigenvalue-only
@@ -28,13 +30,16 @@ pub fn eigenvalues(a: DMatrix<f64>) -> Option<Vec<Complex<f64>>> {
 }
 
 /// Eigenvalues of an upper Hessenberg matrix, destroying it.
-fn hessenberg_eigenvalues(h: &mut DMatrix<f64>) -> Option<Vec<Complex<f64>>> {
-    let n = h.nrows();
+fn hessenberg_eigenvalues(matrix: &mut DMatrix<f64>) -> Option<Vec<Complex<f64>>> {
+    let n = matrix.nrows();
+    // A flat column-major slice: the loops below stay fast even in a size-optimised build.
+    let h = matrix.as_mut_slice();
+    let at = |i: usize, j: usize| j * n + i;
     let mut out = vec![Complex::new(0.0, 0.0); n];
     let mut norm = 0.0;
     for i in 0..n {
         for j in i.saturating_sub(1)..n {
-            norm += h[(i, j)].abs();
+            norm += h[at(i, j)].abs();
         }
     }
     // Exceptional shifts are applied to the diagonal; `shift` remembers the total.
@@ -48,25 +53,25 @@ fn hessenberg_eigenvalues(h: &mut DMatrix<f64>) -> Option<Vec<Complex<f64>>> {
             // Find the lowest l with a negligible subdiagonal h[l][l-1].
             let mut l = nn;
             while l > 0 {
-                let mut s = h[(l - 1, l - 1)].abs() + h[(l, l)].abs();
+                let mut s = h[at(l - 1, l - 1)].abs() + h[at(l, l)].abs();
                 if s == 0.0 {
                     s = norm;
                 }
-                if h[(l, l - 1)].abs() + s == s {
-                    h[(l, l - 1)] = 0.0;
+                if h[at(l, l - 1)].abs() + s == s {
+                    h[at(l, l - 1)] = 0.0;
                     break;
                 }
                 l -= 1;
             }
-            let x = h[(nn, nn)];
+            let x = h[at(nn, nn)];
             if l == nn {
                 // One real eigenvalue deflates.
                 out[nn] = Complex::new(x + shift, 0.0);
                 last -= 1;
                 break;
             }
-            let y = h[(nn - 1, nn - 1)];
-            let w = h[(nn, nn - 1)] * h[(nn - 1, nn)];
+            let y = h[at(nn - 1, nn - 1)];
+            let w = h[at(nn, nn - 1)] * h[at(nn - 1, nn)];
             if l + 1 == nn {
                 // A 2 × 2 block deflates: two real or a complex pair.
                 let p = 0.5 * (y - x);
@@ -92,15 +97,15 @@ fn hessenberg_eigenvalues(h: &mut DMatrix<f64>) -> Option<Vec<Complex<f64>>> {
                 // Exceptional shift: break a cycle the standard shifts fell into.
                 shift += x;
                 for i in 0..=nn {
-                    h[(i, i)] -= x;
+                    h[at(i, i)] -= x;
                 }
-                let s = h[(nn, nn - 1)].abs() + h[(nn - 1, nn - 2)].abs();
+                let s = h[at(nn, nn - 1)].abs() + h[at(nn - 1, nn - 2)].abs();
                 x = 0.75 * s;
                 y = x;
                 w = -0.4375 * s * s;
             }
             iterations += 1;
-            francis_step(h, l, nn, x, y, w);
+            francis_step(h, n, l, nn, x, y, w);
         }
     }
     Some(out)
@@ -108,17 +113,18 @@ fn hessenberg_eigenvalues(h: &mut DMatrix<f64>) -> Option<Vec<Complex<f64>>> {
 
 /// One implicit double-shift QR sweep on rows/columns l..=nn with the shifts given by the
 /// trailing 2 × 2 block (trace `x + y`, determinant `x y − w`).
-fn francis_step(h: &mut DMatrix<f64>, l: usize, nn: usize, x: f64, y: f64, w: f64) {
+fn francis_step(h: &mut [f64], n: usize, l: usize, nn: usize, x: f64, y: f64, w: f64) {
+    let at = |i: usize, j: usize| j * n + i;
     // Look for two consecutive small subdiagonals, to start the bulge as low as possible.
     let mut m = nn - 2;
     let (mut p, mut q, mut r);
     loop {
-        let z = h[(m, m)];
+        let z = h[at(m, m)];
         let rr = x - z;
         let ss = y - z;
-        p = (rr * ss - w) / h[(m + 1, m)] + h[(m, m + 1)];
-        q = h[(m + 1, m + 1)] - z - rr - ss;
-        r = h[(m + 2, m + 1)];
+        p = (rr * ss - w) / h[at(m + 1, m)] + h[at(m, m + 1)];
+        q = h[at(m + 1, m + 1)] - z - rr - ss;
+        r = h[at(m + 2, m + 1)];
         let s = p.abs() + q.abs() + r.abs();
         p /= s;
         q /= s;
@@ -126,26 +132,30 @@ fn francis_step(h: &mut DMatrix<f64>, l: usize, nn: usize, x: f64, y: f64, w: f6
         if m == l {
             break;
         }
-        let u = h[(m, m - 1)].abs() * (q.abs() + r.abs());
-        let v = p.abs() * (h[(m - 1, m - 1)].abs() + z.abs() + h[(m + 1, m + 1)].abs());
+        let u = h[at(m, m - 1)].abs() * (q.abs() + r.abs());
+        let v = p.abs() * (h[at(m - 1, m - 1)].abs() + z.abs() + h[at(m + 1, m + 1)].abs());
         if u + v == v {
             break;
         }
         m -= 1;
     }
     for i in m + 2..=nn {
-        h[(i, i - 2)] = 0.0;
+        h[at(i, i - 2)] = 0.0;
         if i != m + 2 {
-            h[(i, i - 3)] = 0.0;
+            h[at(i, i - 3)] = 0.0;
         }
     }
     // Chase the bulge down with 3 × 3 Householder reflections.
     for k in m..nn {
         let mut scale = 1.0;
         if k != m {
-            p = h[(k, k - 1)];
-            q = h[(k + 1, k - 1)];
-            r = if k + 1 != nn { h[(k + 2, k - 1)] } else { 0.0 };
+            p = h[at(k, k - 1)];
+            q = h[at(k + 1, k - 1)];
+            r = if k + 1 != nn {
+                h[at(k + 2, k - 1)]
+            } else {
+                0.0
+            };
             scale = p.abs() + q.abs() + r.abs();
             if scale != 0.0 {
                 p /= scale;
@@ -159,10 +169,10 @@ fn francis_step(h: &mut DMatrix<f64>, l: usize, nn: usize, x: f64, y: f64, w: f6
         }
         if k == m {
             if l != m {
-                h[(k, k - 1)] = -h[(k, k - 1)];
+                h[at(k, k - 1)] = -h[at(k, k - 1)];
             }
         } else {
-            h[(k, k - 1)] = -s * scale;
+            h[at(k, k - 1)] = -s * scale;
         }
         p += s;
         let (vx, vy, vz) = (p / s, q / s, r / s);
@@ -170,23 +180,23 @@ fn francis_step(h: &mut DMatrix<f64>, l: usize, nn: usize, x: f64, y: f64, w: f6
         let three = k + 1 != nn;
         // Rows k, k+1, k+2 of the active window, from column k on.
         for j in k..=nn {
-            let mut t = h[(k, j)] + q * h[(k + 1, j)];
+            let mut t = h[at(k, j)] + q * h[at(k + 1, j)];
             if three {
-                t += r * h[(k + 2, j)];
-                h[(k + 2, j)] -= t * vz;
+                t += r * h[at(k + 2, j)];
+                h[at(k + 2, j)] -= t * vz;
             }
-            h[(k + 1, j)] -= t * vy;
-            h[(k, j)] -= t * vx;
+            h[at(k + 1, j)] -= t * vy;
+            h[at(k, j)] -= t * vx;
         }
         // Columns k, k+1, k+2, rows l to min(nn, k+3).
         for i in l..=nn.min(k + 3) {
-            let mut t = vx * h[(i, k)] + vy * h[(i, k + 1)];
+            let mut t = vx * h[at(i, k)] + vy * h[at(i, k + 1)];
             if three {
-                t += vz * h[(i, k + 2)];
-                h[(i, k + 2)] -= t * r;
+                t += vz * h[at(i, k + 2)];
+                h[at(i, k + 2)] -= t * r;
             }
-            h[(i, k + 1)] -= t * q;
-            h[(i, k)] -= t;
+            h[at(i, k + 1)] -= t * q;
+            h[at(i, k)] -= t;
         }
     }
 }

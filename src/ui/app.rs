@@ -78,7 +78,7 @@ pub fn App() -> Html {
                 .map(|a| a.assembly.len())
                 .unwrap_or(0);
             let _ = model;
-            telemetry::recompute(&name, dofs, analysis.1 + response.1);
+            telemetry::recompute(&name, dofs, analysis.1, response.1);
         });
     }
 

@@ -29,8 +29,10 @@ pub fn now() -> f64 {
         .unwrap_or(0.0)
 }
 
-/// Records one recompute: the model's name, its DOF count and the solver time (ms).
-pub fn recompute(name: &str, dofs: usize, ms: f64) {
+/// Records one recompute: the model's name, its DOF count and the solver time (ms), split
+/// into the analysis (assembly and modes) and the chart's response.
+pub fn recompute(name: &str, dofs: usize, analysis_ms: f64, response_ms: f64) {
+    let ms = analysis_ms + response_ms;
     let Some(o) = store() else { return };
     let Ok(list) = js_sys::Reflect::get(&o, &JsValue::from_str("recomputes")) else {
         return;
@@ -39,6 +41,16 @@ pub fn recompute(name: &str, dofs: usize, ms: f64) {
     let _ = js_sys::Reflect::set(&entry, &"model".into(), &JsValue::from_str(name));
     let _ = js_sys::Reflect::set(&entry, &"dofs".into(), &JsValue::from_f64(dofs as f64));
     let _ = js_sys::Reflect::set(&entry, &"ms".into(), &JsValue::from_f64(ms));
+    let _ = js_sys::Reflect::set(
+        &entry,
+        &"analysisMs".into(),
+        &JsValue::from_f64(analysis_ms),
+    );
+    let _ = js_sys::Reflect::set(
+        &entry,
+        &"responseMs".into(),
+        &JsValue::from_f64(response_ms),
+    );
     if let Ok(list) = list.dyn_into::<js_sys::Array>() {
         list.push(&entry);
     }

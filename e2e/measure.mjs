@@ -1,0 +1,67 @@
+// Measures the built page in Chromium and prints figures (benchmarks, not assertions):
+// time from navigation to the first drawn chart, and the time of one full recompute (solver)
+// and chart redraw after an edit, for every built-in model and a generated 30-body chain.
+// Run: scripts/measure-page.sh (builds dist/ first). Quotes medians: the machine is shared.
+import { execFileSync } from "node:child_process";
+import { join } from "node:path";
+import { ROOT, serve, browser, open } from "./harness.mjs";
+
+const median = (xs) => { const s = [...xs].sort((a, b) => a - b); return s[Math.floor(s.length / 2)]; };
+const RUNS = Number(process.env.RUNS || 7);
+const EDITS = Number(process.env.EDITS || 9);
+const server = await serve();
+
+// 1. Navigation to first chart, each in a fresh browser profile (no cache, no worker).
+const first = [];
+for (let i = 0; i < (process.env.ONLY_CHAIN ? 0 : RUNS); i++) {
+  const ctx = await browser();
+  const { page } = await open(ctx, server.url);
+  first.push(await page.evaluate(() => window.__damperlab.firstChartMs));
+  await ctx.close();
+}
+if (first.length) console.log(`navigation to first chart: median ${median(first).toFixed(0)} ms (runs: ${first.map((x) => x.toFixed(0)).join(", ")})`);
+
+// 2. Recompute after an edit: change the first spring's first number back and forth.
+const ctx = await browser();
+const { page } = await open(ctx, server.url);
+async function editTimes(label) {
+  await page.click("#part-spring0");
+  const field = page.locator(".selected-part .field input").first();
+  await field.waitFor();
+  const base = Number(await field.inputValue());
+  const solver = [];
+  const analysis = [];
+  const response = [];
+  const draw = [];
+  for (let k = 0; k < EDITS; k++) {
+    const before = await page.evaluate(() => [window.__damperlab.recomputes.length, window.__damperlab.charts]);
+    const value = base * (k % 2 === 0 ? 1.1 : 1.0);
+    const f = page.locator(".selected-part .field input").first();
+    await f.fill(String(value));
+    await f.press("Enter");
+    await page.waitForFunction((b) => window.__damperlab.recomputes.length > b[0] && window.__damperlab.charts > b[1], before);
+    const r = await page.evaluate(() => [window.__damperlab.recomputes.at(-1), window.__damperlab.lastChartDrawMs]);
+    solver.push(r[0].ms);
+    analysis.push(r[0].analysisMs);
+    response.push(r[0].responseMs);
+    draw.push(r[1]);
+  }
+  const dofs = await page.evaluate(() => window.__damperlab.recomputes.at(-1).dofs);
+  console.log(`${label.padEnd(28)} ${String(dofs).padStart(3)} DOF  recompute median ${median(solver).toFixed(1).padStart(5)} ms (modes ${median(analysis).toFixed(1)}, response ${median(response).toFixed(1)})   chart redraw median ${median(draw).toFixed(1).padStart(5)} ms`);
+}
+const slugs = process.env.ONLY_CHAIN ? [] : await page.$$eval("#model-select option", (o) => o.map((x) => x.value).filter(Boolean));
+for (const slug of slugs) {
+  await page.selectOption("#model-select", slug);
+  await page.waitForTimeout(150);
+  await editTimes(slug);
+}
+for (const dashpots of [false, true]) {
+  const args = ["example-chain", "30", ...(dashpots ? ["--dashpots"] : [])];
+  const bin = process.env.DAMPERLAB_CLI;
+  const text = bin ? execFileSync(bin, args) : execFileSync("cargo", ["run", "--quiet", "--release", "--bin", "damperlab", "--", ...args], { cwd: ROOT });
+  await page.setInputFiles("#open-file", { name: "chain-30.json", mimeType: "application/json", buffer: text });
+  await page.waitForFunction(() => document.querySelectorAll("#modes-table tbody tr").length === 90);
+  await editTimes(`generated 30-body chain${dashpots ? " + dashpots" : ""}`);
+}
+await ctx.close();
+await server.close();

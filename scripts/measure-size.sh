@@ -1,0 +1,16 @@
+#!/usr/bin/env bash
+# Builds the page for release and prints the size of every file of dist/: raw, gzip -9 and
+# brotli -q 11 (what a static host serves), and the totals. Goal: the whole page ≤ 250 KB brotli.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+. .ci/setup.sh
+trunk build --release --offline --locked >/dev/null 2>&1 || trunk build --release --offline --locked
+printf "%-34s %10s %10s %10s\n" file raw gzip brotli
+total_raw=0; total_gz=0; total_br=0
+for f in $(cd dist && ls); do
+  raw=$(stat -c %s "dist/$f"); gz=$(gzip -9c "dist/$f" | wc -c); br=$(brotli -cq 11 "dist/$f" | wc -c)
+  total_raw=$((total_raw + raw)); total_gz=$((total_gz + gz)); total_br=$((total_br + br))
+  printf "%-34s %10d %10d %10d\n" "$f" "$raw" "$gz" "$br"
+done
+printf "%-34s %10d %10d %10d\n" "total" "$total_raw" "$total_gz" "$total_br"
+awk -v b="$total_br" 'BEGIN { printf "whole page: %.1f KB brotli (goal 250 KB)\n", b / 1000 }'
