@@ -3,7 +3,7 @@
 import { test, before, after } from "node:test";
 import assert from "node:assert/strict";
 import { execFileSync } from "node:child_process";
-import { mkdirSync } from "node:fs";
+import { mkdirSync, readFileSync, writeFileSync } from "node:fs";
 import { join } from "node:path";
 import { ROOT, serve, browser, open, ink, fingerprint, tableFrequencies } from "./harness.mjs";
 
@@ -127,6 +127,29 @@ test("choosing a mode and the forced response, and dragging the excitation curso
   const moved = await page.locator("#chart-readout").textContent();
   assert.notEqual(moved, readout, "dragging the cursor did not change the read-out");
   assert.doesNotMatch(moved, /f = 5\.997 Hz/);
+});
+
+test("the model downloads as JSON that the CLI reads; the keyboard moves the cursor", async () => {
+  const { page } = await open(context, server.url);
+  await page.click("#part-body1");
+  const mass = page.locator("#field-body1-mass");
+  await mass.fill("0,6");
+  await mass.press("Enter");
+  await page.waitForFunction(() => document.querySelector("#field-body1-mass").value === "0.6");
+  const [download] = await Promise.all([page.waitForEvent("download"), page.click("text=Download JSON")]);
+  assert.equal(download.suggestedFilename(), "vibration-block-with-dynamic-damper.json");
+  const text = readFileSync(await download.path(), "utf8");
+  assert.equal(JSON.parse(text).bodies[1].mass, 0.6);
+  const saved = join(SHOTS, "downloaded-model.json");
+  writeFileSync(saved, text);
+  const modes = cli("modes", saved, "--json").modes.map((m) => sig4(m.frequency_hz));
+  assert.deepEqual(await tableFrequencies(page), modes, "the page and the CLI disagree on the downloaded model");
+  await page.focus("#chart-canvas");
+  await page.keyboard.press("ArrowRight");
+  await page.keyboard.press("ArrowRight");
+  assert.match(await page.locator("#chart-readout").textContent(), /f = 6\.096 Hz/);
+  await page.keyboard.press("Home");
+  assert.match(await page.locator("#chart-readout").textContent(), /f = 0\.1 Hz/);
 });
 
 test("undamped resonance: the chart clips and nothing is blank or NaN", async () => {

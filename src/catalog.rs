@@ -76,9 +76,7 @@ pub fn generated_chain(bodies: usize, dashpots: bool) -> ModelFile {
             f_min_hz: Some(0.1),
             f_max_hz: Some(10.0),
             points: Some(1000),
-            spacing: None,
-            excitation_hz: None,
-            outputs: Vec::new(),
+            ..AnalysisFile::default()
         }),
     };
     for j in 0..bodies {
@@ -140,37 +138,15 @@ pub fn generated_chain(bodies: usize, dashpots: bool) -> ModelFile {
             });
         }
     }
-    file.loads.push(LoadFile {
-        id: "push".to_owned(),
-        kind: LoadKind::Force,
-        body: "b1".to_owned(),
-        at: Some([0.1, 0.1]),
-        fx: Some(3.0),
-        fy: Some(10.0),
-        mz: None,
-        phase_deg: None,
-        mass: None,
-        eccentricity: None,
-        direction_deg: None,
-        spin: None,
-        base_hz: None,
-        harmonics: None,
-    });
-    file.loads.push(LoadFile {
-        id: "motors".to_owned(),
-        kind: LoadKind::UnbalancePair,
-        body: "b1".to_owned(),
-        at: None,
-        fx: None,
-        fy: None,
-        mz: None,
-        phase_deg: Some(30.0),
-        mass: Some(0.05),
-        eccentricity: Some(0.03),
-        direction_deg: Some(90.0),
-        spin: None,
-        base_hz: None,
-        harmonics: None,
-    });
+    let mut push = LoadFile::new("push", LoadKind::Force, "b1");
+    push.at = Some([0.1, 0.1]);
+    push.fx = Some(3.0);
+    push.fy = Some(10.0);
+    let mut motors = LoadFile::new("motors", LoadKind::UnbalancePair, "b1");
+    motors.phase_deg = Some(30.0);
+    motors.mass = Some(0.05);
+    motors.eccentricity = Some(0.03);
+    motors.direction_deg = Some(90.0);
+    file.loads.extend([push, motors]);
     file
 }

@@ -39,6 +39,9 @@ fn modes_json_has_the_documented_keys() {
         assert_eq!(m["rigid_body"], false);
         assert!(m["damping_ratio"].as_f64().is_some());
         assert_eq!(m["shape"].as_array().unwrap().len(), 4);
+        assert!((m["modal_mass"].as_f64().unwrap() - 1.0).abs() < 1e-12);
+        let w = m["omega_rad_s"].as_f64().unwrap();
+        assert!((m["modal_stiffness"].as_f64().unwrap() - w * w).abs() < 1e-9 * w * w);
     }
     // The block's vertical mode split in two around 6.00 Hz by the damper.
     let f: Vec<f64> = modes

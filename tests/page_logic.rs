@@ -452,6 +452,7 @@ fn chart_data_has_curves_markers_and_clips_undamped_peaks() {
     assert_eq!(d.curves.len(), 2);
     assert_eq!(d.markers.len(), 2);
     let clip = d.clip.expect("undamped peaks are clipped");
+    assert!(d.unbounded, "the point on the pole is unbounded");
     for c in &d.curves {
         assert!(
             c.points

@@ -340,6 +340,8 @@ fn modes(args: &FileArgs) -> Result<String, Failure> {
                     "damping_ratio": d.ratio,
                     "damped_frequency_hz": d.damped_omega.map(|w| w / std::f64::consts::TAU),
                     "overdamped": d.overdamped,
+                    "modal_mass": modes.modal_mass[i],
+                    "modal_stiffness": modes.modal_stiffness[i],
                     "modal_damping": modes.modal_damping[i],
                     "description": describe_mode(&analysis, &model, i),
                     "shape": modes.shape(i).iter().copied().collect::<Vec<f64>>(),
@@ -541,16 +543,7 @@ fn frf(args: &FrfArgs) -> Result<String, Failure> {
     for (col, f) in response.frequencies_hz.iter().enumerate() {
         let mut row = vec![fmt_num(*f)];
         for values in &response.values {
-            match values[col] {
-                Some(v) => {
-                    row.push(fmt_num(v.norm()));
-                    row.push(format!("{:.1}", v.arg().to_degrees()));
-                }
-                None => {
-                    row.push("resonance".to_owned());
-                    row.push("—".to_owned());
-                }
-            }
+            push_amplitude_phase(&mut row, values[col]);
         }
         table.row(row);
     }
@@ -564,6 +557,20 @@ fn frf(args: &FrfArgs) -> Result<String, Failure> {
         response.method.name(),
         table.render()
     ))
+}
+
+/// Two table cells: the amplitude and the phase (degrees) of a complex value, or "resonance".
+fn push_amplitude_phase(row: &mut Vec<String>, value: Option<crate::model::C64>) {
+    match value {
+        Some(v) => {
+            row.push(fmt_num(v.norm()));
+            row.push(format!("{:.1}", v.arg().to_degrees()));
+        }
+        None => {
+            row.push("resonance".to_owned());
+            row.push("—".to_owned());
+        }
+    }
 }
 
 fn periodic(args: &PeriodicArgs) -> Result<String, Failure> {
@@ -629,16 +636,7 @@ fn periodic(args: &PeriodicArgs) -> Result<String, Failure> {
     for (k, name) in dofs.iter().enumerate() {
         let mut row = vec![name.clone(), fmt_num(p.static_part[k])];
         for h in &p.harmonics {
-            match h.x[k] {
-                Some(v) => {
-                    row.push(fmt_num(v.norm()));
-                    row.push(format!("{:.1}", v.arg().to_degrees()));
-                }
-                None => {
-                    row.push("resonance".to_owned());
-                    row.push("—".to_owned());
-                }
-            }
+            push_amplitude_phase(&mut row, h.x[k]);
         }
         match &p.samples[k] {
             Some(s) => {

@@ -373,16 +373,7 @@ pub fn apply(
             }
         }
         Target::Analysis => {
-            let a = file
-                .analysis
-                .get_or_insert_with(|| crate::model::AnalysisFile {
-                    f_min_hz: None,
-                    f_max_hz: None,
-                    points: None,
-                    spacing: None,
-                    excitation_hz: None,
-                    outputs: Vec::new(),
-                });
+            let a = file.analysis.get_or_insert_with(Default::default);
             match key {
                 "f_min_hz" => a.f_min_hz = Some(value),
                 "f_max_hz" => a.f_max_hz = Some(value),

@@ -182,16 +182,7 @@ impl AppState {
                     label: None,
                 };
                 let mut file = (*self.file).clone();
-                let analysis = file
-                    .analysis
-                    .get_or_insert_with(|| crate::model::AnalysisFile {
-                        f_min_hz: None,
-                        f_max_hz: None,
-                        points: None,
-                        spacing: None,
-                        excitation_hz: None,
-                        outputs: Vec::new(),
-                    });
+                let analysis = file.analysis.get_or_insert_with(Default::default);
                 if analysis.outputs.contains(&output) {
                     return None;
                 }

@@ -120,8 +120,13 @@ pub fn draw(
     }
     if let Some(clip) = data.clip {
         let c = to_y(clip);
+        let caption = if data.unbounded {
+            "▲ clipped: undamped resonance, unbounded"
+        } else {
+            "▲ clipped: values above this line"
+        };
         amp.draw_series(std::iter::once(Text::new(
-            "▲ clipped: undamped resonance",
+            caption,
             (f0 + 0.01 * (f1 - f0), c),
             font(11.0).color(&RGBColor(110, 110, 110)),
         )))

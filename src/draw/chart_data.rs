@@ -46,6 +46,9 @@ pub struct ChartData {
     pub y_label: String,
     /// The clip level, when any point is clipped.
     pub clip: Option<f64>,
+    /// Some point is unbounded (an undamped mode exactly at its natural frequency), not just
+    /// tall.
+    pub unbounded: bool,
 }
 
 /// The common unit of the curves, or a mixed one.
@@ -90,6 +93,7 @@ pub fn chart_data(
     };
     let cap = largest.min(1e3 * median);
     let mut any_clipped = false;
+    let mut unbounded = false;
     let mut curves = Vec::with_capacity(visible.len());
     let mut units = Vec::new();
     for &k in &visible {
@@ -112,6 +116,7 @@ pub fn chart_data(
                 }
                 None => {
                     any_clipped = true;
+                    unbounded = true;
                     CurvePoint {
                         f_hz,
                         amplitude: cap,
@@ -149,6 +154,7 @@ pub fn chart_data(
         cursor_hz,
         y_label: caption(response.quantity, &units),
         clip: any_clipped.then_some(cap),
+        unbounded,
     }
 }
 

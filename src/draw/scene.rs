@@ -170,49 +170,37 @@ pub fn build(input: &SceneInput) -> Scene {
     }
 
     // Springs and dashpots first, so that bodies are drawn over their ends.
-    for (i, (link, spec)) in input
-        .model
+    let springs = input
+        .file
         .springs
         .iter()
-        .zip(&input.file.springs)
-        .enumerate()
-    {
-        let target = Some(Target::Spring(i));
-        match spec.kind {
-            LinkKind::Coil => {
-                let (p, q) = (
-                    spec.from_at.unwrap_or(link.at),
-                    spec.to_at.unwrap_or(link.at),
-                );
-                let (a, b) = (input.screen(link.from, p), input.screen(link.to, q));
-                push(Prim::Polyline(zigzag(a, b)), Style::Spring, target);
-                ground_hatches(input, link.from, link.to, a, b, &mut push);
-            }
-            LinkKind::Bushing => bushing(input, link, Style::Bushing, target, &mut push),
-        }
-    }
-    for (i, (link, spec)) in input
-        .model
+        .map(|s| (s.kind, s.from_at, s.to_at));
+    let dampers = input
+        .file
         .dampers
         .iter()
-        .zip(&input.file.dampers)
-        .enumerate()
-    {
-        let target = Some(Target::Damper(i));
-        match spec.kind {
-            LinkKind::Coil => {
-                let (p, q) = (
-                    spec.from_at.unwrap_or(link.at),
-                    spec.to_at.unwrap_or(link.at),
-                );
-                let (a, b) = (input.screen(link.from, p), input.screen(link.to, q));
-                for line in dashpot(a, b) {
-                    push(Prim::Polyline(line), Style::Dashpot, target);
-                }
-                ground_hatches(input, link.from, link.to, a, b, &mut push);
-            }
-            LinkKind::Bushing => bushing(input, link, Style::Dashpot, target, &mut push),
-        }
+        .map(|d| (d.kind, d.from_at, d.to_at));
+    for (i, (link, (kind, from_at, to_at))) in input.model.springs.iter().zip(springs).enumerate() {
+        draw_link(
+            input,
+            link,
+            kind,
+            (from_at, to_at),
+            false,
+            Some(Target::Spring(i)),
+            &mut push,
+        );
+    }
+    for (i, (link, (kind, from_at, to_at))) in input.model.dampers.iter().zip(dampers).enumerate() {
+        draw_link(
+            input,
+            link,
+            kind,
+            (from_at, to_at),
+            true,
+            Some(Target::Damper(i)),
+            &mut push,
+        );
     }
 
     for (j, b) in input.model.bodies.iter().enumerate() {
@@ -305,6 +293,46 @@ pub fn build(input: &SceneInput) -> Scene {
     s
 }
 
+/// A spring (zig-zag) or dashpot (cylinder) between a coil's ends, or a bushing symbol; with
+/// ground hatching at any end on ground.
+fn draw_link(
+    input: &SceneInput,
+    link: &crate::model::Link,
+    kind: LinkKind,
+    (from_at, to_at): (Option<[f64; 2]>, Option<[f64; 2]>),
+    dashpot_link: bool,
+    target: Option<Target>,
+    push: &mut impl FnMut(Prim, Style, Option<Target>),
+) {
+    let style = if dashpot_link {
+        Style::Dashpot
+    } else {
+        Style::Spring
+    };
+    match kind {
+        LinkKind::Coil => {
+            let a = input.screen(link.from, from_at.unwrap_or(link.at));
+            let b = input.screen(link.to, to_at.unwrap_or(link.at));
+            if dashpot_link {
+                for line in dashpot(a, b) {
+                    push(Prim::Polyline(line), style, target);
+                }
+            } else {
+                push(Prim::Polyline(zigzag(a, b)), style, target);
+            }
+            ground_hatches(link.from, link.to, a, b, push);
+        }
+        LinkKind::Bushing => {
+            let style = if dashpot_link {
+                Style::Dashpot
+            } else {
+                Style::Bushing
+            };
+            bushing(input, link, style, target, push);
+        }
+    }
+}
+
 fn body_prim(input: &SceneInput, j: usize) -> Prim {
     let end = End::Body(j);
     let c = input.model.bodies[j].centre;
@@ -373,14 +401,12 @@ fn dashpot(a: [f64; 2], b: [f64; 2]) -> Vec<Vec<[f64; 2]>> {
 
 /// Hatching at the ground end(s) of a link between screen points `a` and `b`.
 fn ground_hatches(
-    input: &SceneInput,
     from: End,
     to: End,
     a: [f64; 2],
     b: [f64; 2],
     push: &mut impl FnMut(Prim, Style, Option<Target>),
 ) {
-    let _ = input;
     for (end, here, there) in [(from, a, b), (to, b, a)] {
         if end == End::Ground {
             let d = sub(here, there);

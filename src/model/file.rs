@@ -269,6 +269,28 @@ pub struct LoadFile {
     pub harmonics: Option<Vec<HarmonicFile>>,
 }
 
+impl LoadFile {
+    /// A load with only its id, kind and body: every optional field omitted.
+    pub fn new(id: &str, kind: LoadKind, body: &str) -> LoadFile {
+        LoadFile {
+            id: id.to_owned(),
+            kind,
+            body: body.to_owned(),
+            at: None,
+            fx: None,
+            fy: None,
+            mz: None,
+            phase_deg: None,
+            mass: None,
+            eccentricity: None,
+            direction_deg: None,
+            spin: None,
+            base_hz: None,
+            harmonics: None,
+        }
+    }
+}
+
 /// One term of a periodic load: `Re((fx, fy, mz) e^{i(n ω t + phase)})`; order 0 is static.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct HarmonicFile {
@@ -292,7 +314,7 @@ pub enum Spacing {
 }
 
 /// The frequency sweep and the outputs of interest.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, Default, PartialEq, Serialize)]
 pub struct AnalysisFile {
     #[serde(skip_serializing_if = "Option::is_none")]
     pub f_min_hz: Option<f64>,
@@ -979,22 +1001,8 @@ fn read_load(
     let body = o.string("body", "the id of the body it acts on");
     let at = o.opt_point("at");
     let kind = kind?;
-    let mut load = LoadFile {
-        id: id.unwrap_or_default(),
-        kind,
-        body: body.unwrap_or_default(),
-        at,
-        fx: None,
-        fy: None,
-        mz: None,
-        phase_deg: None,
-        mass: None,
-        eccentricity: None,
-        direction_deg: None,
-        spin: None,
-        base_hz: None,
-        harmonics: None,
-    };
+    let mut load = LoadFile::new(&id.unwrap_or_default(), kind, &body.unwrap_or_default());
+    load.at = at;
     match kind {
         LoadKind::Force => {
             load.fx = o.opt_number("fx");

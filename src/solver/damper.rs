@@ -323,16 +323,7 @@ pub fn add_damper(
     } else {
         Axis::Y
     };
-    let analysis = out
-        .analysis
-        .get_or_insert_with(|| crate::model::AnalysisFile {
-            f_min_hz: None,
-            f_max_hz: None,
-            points: None,
-            spacing: None,
-            excitation_hz: None,
-            outputs: Vec::new(),
-        });
+    let analysis = out.analysis.get_or_insert_with(Default::default);
     if analysis.outputs.is_empty() {
         // Before and after: the host's motion at the mount beside the damper mass's.
         analysis.outputs.push(OutputFile {

@@ -47,6 +47,10 @@ pub struct Modes {
     pub shapes: DMatrix<f64>,
     /// Whether each mode is a rigid-body mode.
     pub rigid: Vec<bool>,
+    /// Diagonal of `M̂ = ΦᵀMΦ` (1 by the normalisation, computed to show it).
+    pub modal_mass: Vec<f64>,
+    /// Diagonal of `K̂ = ΦᵀKΦ` (ω², per unit modal mass).
+    pub modal_stiffness: Vec<f64>,
     /// Diagonal of `Ĉ = ΦᵀCΦ` (1/s per unit modal mass).
     pub modal_damping: Vec<f64>,
     /// Damping of each mode (Rayleigh formula, or the state-space eigenvalues with dashpots).
@@ -123,16 +127,28 @@ impl Modes {
         }
 
         let proportional = asm.is_proportional();
-        let modal_damping: Vec<f64> = (0..n)
+        let quadratic = |a: &DMatrix<f64>, i: usize| {
+            let phi = shapes.column(i);
+            (phi.transpose() * a * phi)[(0, 0)]
+        };
+        let modal_damping: Vec<f64> = (0..n).map(|i| quadratic(&asm.damping, i)).collect();
+        let modal_stiffness: Vec<f64> = (0..n).map(|i| quadratic(&asm.stiffness, i)).collect();
+        let modal_mass: Vec<f64> = (0..n)
             .map(|i| {
-                let phi = shapes.column(i);
-                (phi.transpose() * &asm.damping * phi)[(0, 0)]
+                shapes
+                    .column(i)
+                    .iter()
+                    .zip(asm.mass.iter())
+                    .map(|(p, m)| m * p * p)
+                    .sum()
             })
             .collect();
         let mut modes = Modes {
             omega,
             shapes,
             rigid,
+            modal_mass,
+            modal_stiffness,
             modal_damping,
             damping: Vec::new(),
             proportional,

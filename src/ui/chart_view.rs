@@ -53,37 +53,11 @@ pub fn ChartView(props: &Props) -> Html {
     {
         let (box_ref, size) = (box_ref.clone(), size.clone());
         use_effect_with((), move |_| {
-            let element = box_ref.cast::<HtmlElement>();
-            let measure = {
-                let element = element.clone();
-                move || {
-                    let Some(el) = &element else { return };
-                    let rect = el.get_bounding_client_rect();
-                    let dpr = web_sys::window()
-                        .map(|w| w.device_pixel_ratio())
-                        .unwrap_or(1.0)
-                        .max(1.0);
-                    let next = (rect.width().floor(), rect.height().floor(), dpr);
-                    if next != *size {
-                        size.set(next);
-                    }
+            super::observe_size(box_ref.cast::<HtmlElement>(), move |w, h, dpr| {
+                if (w, h, dpr) != *size {
+                    size.set((w, h, dpr));
                 }
-            };
-            measure();
-            let callback = wasm_bindgen::closure::Closure::<dyn FnMut()>::new(measure);
-            let observer = web_sys::ResizeObserver::new(wasm_bindgen::JsCast::unchecked_ref(
-                callback.as_ref(),
-            ))
-            .ok();
-            if let (Some(o), Some(el)) = (&observer, &element) {
-                o.observe(el);
-            }
-            move || {
-                if let Some(o) = observer {
-                    o.disconnect();
-                }
-                drop(callback);
-            }
+            })
         });
     }
 

@@ -49,3 +49,36 @@ impl Reducible for AppState {
 
 /// The state handle shared by context.
 pub type StateHandle = UseReducerHandle<AppState>;
+
+/// Calls `on_size(width, height, device pixel ratio)` (CSS px) now and whenever `element`'s box
+/// changes size; the returned teardown stops watching. For effects that size a canvas.
+fn observe_size(
+    element: Option<web_sys::HtmlElement>,
+    on_size: impl Fn(f64, f64, f64) + 'static,
+) -> impl FnOnce() {
+    use wasm_bindgen::JsCast;
+    let measure = {
+        let element = element.clone();
+        move || {
+            let Some(el) = &element else { return };
+            let rect = el.get_bounding_client_rect();
+            let dpr = web_sys::window()
+                .map(|w| w.device_pixel_ratio())
+                .unwrap_or(1.0)
+                .max(1.0);
+            on_size(rect.width().floor(), rect.height().floor(), dpr);
+        }
+    };
+    measure();
+    let callback = wasm_bindgen::closure::Closure::<dyn FnMut()>::new(measure);
+    let observer = web_sys::ResizeObserver::new(callback.as_ref().unchecked_ref()).ok();
+    if let (Some(o), Some(el)) = (&observer, &element) {
+        o.observe(el);
+    }
+    move || {
+        if let Some(o) = observer {
+            o.disconnect();
+        }
+        drop(callback);
+    }
+}

@@ -227,34 +227,11 @@ pub fn ModelView(props: &Props) -> Html {
         let painter = painter.clone();
         let box_ref = box_ref.clone();
         use_effect_with((), move |_| {
-            let element = box_ref.cast::<HtmlElement>();
-            let measure = {
-                let painter = painter.clone();
-                let element = element.clone();
-                move || {
-                    let Some(el) = &element else { return };
-                    let rect = el.get_bounding_client_rect();
-                    let dpr = web_sys::window()
-                        .map(|w| w.device_pixel_ratio())
-                        .unwrap_or(1.0)
-                        .max(1.0);
-                    let mut p = painter.borrow_mut();
-                    p.resize([rect.width().floor(), rect.height().floor()], dpr);
-                    p.paint();
-                }
-            };
-            measure();
-            let callback = Closure::<dyn FnMut()>::new(measure);
-            let observer = web_sys::ResizeObserver::new(callback.as_ref().unchecked_ref()).ok();
-            if let (Some(o), Some(el)) = (&observer, &element) {
-                o.observe(el);
-            }
-            move || {
-                if let Some(o) = observer {
-                    o.disconnect();
-                }
-                drop(callback);
-            }
+            super::observe_size(box_ref.cast::<HtmlElement>(), move |w, h, dpr| {
+                let mut p = painter.borrow_mut();
+                p.resize([w, h], dpr);
+                p.paint();
+            })
         });
     }
 
