@@ -68,7 +68,7 @@ pub fn App() -> Html {
 
     // Record the solver time of each new revision for the measurement script.
     {
-        let (analysis, response, model) = (analysis.clone(), response.clone(), model.clone());
+        let (analysis, response) = (analysis.clone(), response.clone());
         let name = state.file.name.clone().unwrap_or_default();
         use_effect_with(revision, move |_| {
             let dofs = analysis
@@ -77,7 +77,6 @@ pub fn App() -> Html {
                 .as_ref()
                 .map(|a| a.assembly.len())
                 .unwrap_or(0);
-            let _ = model;
             telemetry::recompute(&name, dofs, analysis.1, response.1);
         });
     }
