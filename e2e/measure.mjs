@@ -24,12 +24,13 @@ if (first.length) console.log(`navigation to first chart: median ${median(first)
 // 2. Recompute after an edit: change the first spring's first number back and forth.
 const ctx = await browser();
 const { page } = await open(ctx, server.url);
-async function editTimes(label) {
+async function editTimes(label, withDashpots = false) {
   await page.click("#part-spring0");
   const field = page.locator(".selected-part .field input").first();
   await field.waitFor();
   const base = Number(await field.inputValue());
   const solver = [];
+  const damped = [];
   const analysis = [];
   const response = [];
   const draw = [];
@@ -39,7 +40,16 @@ async function editTimes(label) {
     const f = page.locator(".selected-part .field input").first();
     await f.fill(String(value));
     await f.press("Enter");
-    await page.waitForFunction((b) => window.__damperlab.recomputes.length > b[0] && window.__damperlab.charts > b[1], before);
+    try {
+      await page.waitForFunction((b) => window.__damperlab.recomputes.length > b[0] && window.__damperlab.charts > b[1], before, { timeout: 5000 });
+    } catch (e) {
+      const now = await page.evaluate(() => [window.__damperlab.recomputes.length, window.__damperlab.charts]);
+      throw new Error(`${label}: edit ${k} (${value}) gave no recompute: before ${before}, now ${now}, field ${await f.inputValue()}`);
+    }
+    if (withDashpots) {
+      await page.waitForFunction(() => !document.querySelector("#modes-table").getAttribute("aria-busy")?.includes("true"));
+      damped.push(await page.evaluate(() => window.__damperlab.lastDampedModesMs));
+    }
     const r = await page.evaluate(() => [window.__damperlab.recomputes.at(-1), window.__damperlab.lastChartDrawMs]);
     solver.push(r[0].ms);
     analysis.push(r[0].analysisMs);
@@ -47,12 +57,16 @@ async function editTimes(label) {
     draw.push(r[1]);
   }
   const dofs = await page.evaluate(() => window.__damperlab.recomputes.at(-1).dofs);
-  console.log(`${label.padEnd(28)} ${String(dofs).padStart(3)} DOF  recompute median ${median(solver).toFixed(1).padStart(5)} ms (modes ${median(analysis).toFixed(1)}, response ${median(response).toFixed(1)})   chart redraw median ${median(draw).toFixed(1).padStart(5)} ms`);
+  console.log(`${label.padEnd(28)} ${String(dofs).padStart(3)} DOF  recompute median ${median(solver).toFixed(1).padStart(5)} ms (modes ${median(analysis).toFixed(1)}, response ${median(response).toFixed(1)})   chart redraw median ${median(draw).toFixed(1).padStart(5)} ms${damped.length ? `; then the damped modes ${median(damped).toFixed(1)} ms` : ""}`);
 }
-const slugs = process.env.ONLY_CHAIN ? [] : await page.$$eval("#model-select option", (o) => o.map((x) => x.value).filter(Boolean));
+const slugs = process.env.ONLY_CHAIN ? [] : (process.env.ONLY_SLUG ? [process.env.ONLY_SLUG] : await page.$$eval("#model-select option", (o) => o.map((x) => x.value).filter(Boolean)));
 for (const slug of slugs) {
+  const name = await page.$eval(`#model-select option[value="${slug}"]`, (o) => o.textContent);
   await page.selectOption("#model-select", slug);
-  await page.waitForTimeout(150);
+  // Wait until the new model is the one computed and drawn, and the page is idle.
+  await page.waitForFunction((n) => window.__damperlab.recomputes.at(-1).model === n, name);
+  await page.waitForFunction(() => document.querySelector("#modes-table").getAttribute("aria-busy") === "false");
+  await page.waitForTimeout(100);
   await editTimes(slug);
 }
 for (const dashpots of [false, true]) {
@@ -61,7 +75,7 @@ for (const dashpots of [false, true]) {
   const text = bin ? execFileSync(bin, args) : execFileSync("cargo", ["run", "--quiet", "--release", "--bin", "damperlab", "--", ...args], { cwd: ROOT });
   await page.setInputFiles("#open-file", { name: "chain-30.json", mimeType: "application/json", buffer: text });
   await page.waitForFunction(() => document.querySelectorAll("#modes-table tbody tr").length === 90);
-  await editTimes(`generated 30-body chain${dashpots ? " + dashpots" : ""}`);
+  await editTimes(`generated 30-body chain${dashpots ? " + dashpots" : ""}`, dashpots);
 }
 await ctx.close();
 await server.close();

@@ -152,6 +152,19 @@ test("the model downloads as JSON that the CLI reads; the keyboard moves the cur
   assert.match(await page.locator("#chart-readout").textContent(), /f = 0\.1 Hz/);
 });
 
+test("with dashpots the damping ratios come from the state-space eigenvalues", async () => {
+  const { page, errors } = await open(context, server.url);
+  await page.selectOption("#model-select", "den-hartog-absorber");
+  await page.waitForFunction(() => {
+    const rows = document.querySelectorAll("#modes-table tbody tr");
+    return rows.length === 2 && ![...rows].some((r) => r.cells[2].textContent.includes("…"));
+  });
+  const shown = await page.$$eval("#modes-table tbody tr", (rows) => rows.map((r) => r.cells[2].textContent.trim()));
+  const expected = cli("modes", "models/den-hartog-absorber.json", "--json").modes.map((m) => `${Number((100 * m.damping_ratio).toPrecision(3))} %`);
+  assert.deepEqual(shown, expected);
+  assert.deepEqual(errors, []);
+});
+
 test("undamped resonance: the chart clips and nothing is blank or NaN", async () => {
   const { page, errors } = await open(context, server.url);
   await page.selectOption("#model-select", "two-dof-absorber");

@@ -380,3 +380,31 @@ fn velocity_and_acceleration_scale() {
         }
     }
 }
+
+/// The page's fast analysis (damping estimated) gives exactly the same frequencies, sweep and
+/// response as the full one; completing its damping gives the full one's damped modes.
+#[wasm_bindgen_test(unsupported = test)]
+fn fast_analysis_agrees_with_the_full_one() {
+    for (name, m) in models_under_test() {
+        let full = Analysis::new(&m).unwrap();
+        let mut fast = Analysis::for_response(&m).unwrap();
+        assert_eq!(fast.modes.omega, full.modes.omega, "{name}");
+        assert_eq!(
+            fast.modes.damping_is_exact(),
+            m.dampers.iter().all(|d| d.values.iter().all(|&c| c == 0.0)),
+            "{name}"
+        );
+        let f_full = damperlab::solver::sweep_frequencies(&m.sweep, &full.modes);
+        let f_fast = damperlab::solver::sweep_frequencies(&m.sweep, &fast.modes);
+        assert_eq!(
+            f_full, f_fast,
+            "{name}: the sweep depends on the damping estimate"
+        );
+        let a = full.response_at(&m, None, &f_full, Quantity::Displacement, Method::Auto);
+        let b = fast.response_at(&m, None, &f_fast, Quantity::Displacement, Method::Auto);
+        assert_eq!(a, b, "{name}");
+        fast.modes.complete_damping(&fast.assembly).unwrap();
+        assert!(fast.modes.damping_is_exact());
+        assert_eq!(fast.modes.damping, full.modes.damping, "{name}");
+    }
+}

@@ -34,14 +34,29 @@ proptest! {
         let freqs = [0.37, 1.3, 4.9, 11.0];
         let modal = a.response_at(&model, None, &freqs, Quantity::Displacement, Method::Modal);
         let direct = a.response_at(&model, None, &freqs, Quantity::Displacement, Method::Direct);
-        // Relative to each output's largest value, with the whole response as a floor for
-        // outputs that do not move at all (their modal value is rounding noise).
-        let overall = direct.values.iter().flatten().flatten().map(|c| c.norm()).fold(0.0f64, f64::max);
-        for (rm, rd) in modal.values.iter().zip(&direct.values) {
-            let scale = rd.iter().flatten().map(|c| c.norm()).fold(0.0f64, f64::max).max(1e-4 * overall);
-            for (xm, xd) in rm.iter().zip(rd) {
+        // Each value is checked to 1e-8 of its output's largest value, plus the rounding of
+        // the modal sum itself: 1e-10 of Σ_i (|φ_ki| + 1/√m_k) |φ_iᵀF| / |z_i|, the size of
+        // the terms that cancel (to exactly 0 for a DOF the load does not reach, which the
+        // direct solve gets exactly and the modal sum to rounding); 1/√m_k is the scale of a
+        // mass-normalised shape's component, whose own rounding that is.
+        let ex = a.assembly.harmonic_forces(&model);
+        for (k, (rm, rd)) in modal.values.iter().zip(&direct.values).enumerate() {
+            let scale = rd.iter().flatten().map(|c| c.norm()).fold(0.0f64, f64::max);
+            for (col, (xm, xd)) in rm.iter().zip(rd).enumerate() {
+                let w = freqs[col] * std::f64::consts::TAU;
+                let f = ex.at(w);
+                let terms: f64 = (0..n)
+                    .map(|i| {
+                        let phi = a.modes.shape(i);
+                        let p: damperlab::model::C64 = phi.iter().zip(f.iter()).map(|(x, y)| y * *x).sum();
+                        let wi = a.modes.omega[i];
+                        let z = damperlab::model::C64::new(wi * wi - w * w, w * a.modes.modal_damping[i]);
+                        (phi[k].abs() + 1.0 / a.assembly.mass[k].sqrt()) * p.norm() / z.norm()
+                    })
+                    .sum();
                 if let (Some(xm), Some(xd)) = (xm, xd) {
-                    prop_assert!((xm - xd).norm() <= 1e-8 * scale, "modal {} vs direct {} (scale {})", xm, xd, scale);
+                    let tolerance = 1e-8 * scale + 1e-10 * terms;
+                    prop_assert!((xm - xd).norm() <= tolerance, "modal {} vs direct {} (scale {}, terms {})", xm, xd, scale, terms);
                 }
             }
         }

@@ -37,9 +37,19 @@ pub struct Analysis {
 }
 
 impl Analysis {
+    /// The assembly and the modes, with the exact damping of every mode.
     pub fn new(model: &Model) -> Result<Analysis, SolveError> {
         let assembly = Assembly::new(model);
         let modes = Modes::new(&assembly)?;
+        Ok(Analysis { assembly, modes })
+    }
+
+    /// Everything the harmonic response needs, with each mode's damping estimated (exact with
+    /// Rayleigh damping; with dashpots, [`Modes::complete_damping`] gives the exact values from
+    /// the state-space eigenvalues, the costly part, which the response does not use).
+    pub fn for_response(model: &Model) -> Result<Analysis, SolveError> {
+        let assembly = Assembly::new(model);
+        let modes = Modes::undamped(&assembly)?;
         Ok(Analysis { assembly, modes })
     }
 

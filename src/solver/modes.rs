@@ -57,6 +57,7 @@ pub struct Modes {
     pub damping: Vec<ModeDamping>,
     /// Whether the damping is proportional (no dashpots), so that the modes decouple.
     pub proportional: bool,
+    damping_exact: bool,
 }
 
 impl Modes {
@@ -85,8 +86,34 @@ impl Modes {
         self.shapes.column(i)
     }
 
-    /// Computes the modes of an assembled system.
+    /// Computes the modes of an assembled system, with the exact damping of each mode.
     pub fn new(asm: &Assembly) -> Result<Modes, SolveError> {
+        let mut modes = Modes::undamped(asm)?;
+        modes.complete_damping(asm)?;
+        Ok(modes)
+    }
+
+    /// Whether [`Modes::damping`] is exact: always with proportional damping; with dashpots
+    /// once [`Modes::complete_damping`] has run.
+    pub fn damping_is_exact(&self) -> bool {
+        self.damping_exact
+    }
+
+    /// With dashpots, replaces the estimated damping by the exact one from the state-space
+    /// eigenvalues (the expensive part of an analysis with dashpots; a page can do it after it
+    /// has drawn the response, which does not need it).
+    pub fn complete_damping(&mut self, asm: &Assembly) -> Result<(), SolveError> {
+        if !self.damping_exact {
+            self.damping = statespace::mode_damping(asm, self)?;
+            self.damping_exact = true;
+        }
+        Ok(())
+    }
+
+    /// The modes with the damping of each mode estimated from the diagonal of ΦᵀCΦ
+    /// (`ζ ≈ Ĉ_ii / 2ω_i`, exact for proportional damping). Everything else — frequencies,
+    /// shapes, the harmonic response built on them — is exact.
+    pub fn undamped(asm: &Assembly) -> Result<Modes, SolveError> {
         let n = asm.len();
         let inv_sqrt_m: DVector<f64> = asm.mass.map(|m| 1.0 / m.sqrt());
         let mut h = asm.stiffness.clone();
@@ -152,14 +179,11 @@ impl Modes {
             modal_damping,
             damping: Vec::new(),
             proportional,
+            damping_exact: proportional,
         };
-        modes.damping = if proportional {
-            (0..n)
-                .map(|i| rayleigh_damping(modes.omega[i], modes.rigid[i], modes.modal_damping[i]))
-                .collect()
-        } else {
-            statespace::mode_damping(asm, &modes)?
-        };
+        modes.damping = (0..n)
+            .map(|i| rayleigh_damping(modes.omega[i], modes.rigid[i], modes.modal_damping[i]))
+            .collect();
         Ok(modes)
     }
 }

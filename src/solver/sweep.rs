@@ -1,8 +1,9 @@
 //! The frequencies of a sweep: the even grid the user asked for, plus points around every
 //! natural frequency inside it so that no resonance peak is missed or drawn too low.
 //!
-//! A damped mode's peak is about `2 ζ f_i` wide (half-power); when that is narrower than the
-//! grid, points are added at `f_i (1 + s ζ)` for s = ±0.1 … ±5 (where finer than the grid)
+//! A damped mode's peak is about `2 ζ f_i` wide (half-power), with `ζ = Ĉ_ii / 2ω_i` from the
+//! diagonal of ΦᵀCΦ (exact with Rayleigh damping, an estimate with dashpots: it only sets where
+//! to sample); when that is narrower than the grid, points are added at `f_i (1 + s ζ)` for s = ±0.1 … ±5 (where finer than the grid)
 //! and at the displacement peak of the isolated mode, `f_i sqrt(1 − 2ζ²)`: for a well
 //! separated mode the sampled peak is then within 0.2 % of the true one.
 //! An undamped mode has an unbounded peak; points are placed near it, never on it, at
@@ -47,13 +48,13 @@ pub fn sweep_frequencies(sweep: &Sweep, modes: &Modes) -> Vec<f64> {
             Spacing::Linear => (b - a) / (n - 1.0),
             Spacing::Log => f * ((b / a).powf(1.0 / (n - 1.0)) - 1.0),
         };
-        let zeta = modes.damping[i].ratio.unwrap_or(0.0);
+        // The width of the peak from the diagonal of ΦᵀCΦ: exact with proportional damping,
+        // a close estimate with dashpots, and the same whether or not the exact damped modes
+        // have been computed (so the page and the command line sample alike).
+        let zeta = (modes.modal_damping[i] / (2.0 * modes.omega[i])).max(0.0);
         if zeta > 0.0 {
-            let centre = modes.damping[i]
-                .damped_omega
-                .map(|_| f * (1.0 - 2.0 * zeta * zeta).max(0.0).sqrt());
-            if let Some(peak) = centre.filter(|p| *p > 0.0) {
-                freqs.push(peak);
+            if zeta < std::f64::consts::FRAC_1_SQRT_2 {
+                freqs.push(f * (1.0 - 2.0 * zeta * zeta).sqrt());
             }
             freqs.push(f);
             for s in DAMPED_STEPS {

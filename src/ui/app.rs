@@ -15,7 +15,7 @@ use super::results::Results;
 use super::telemetry;
 use crate::doc::{Action, AppState, chart_probes};
 use crate::model::Model;
-use crate::solver::{Analysis, Harmonic, Method, sweep_frequencies};
+use crate::solver::{Analysis, Harmonic, Method, ModeDamping, statespace, sweep_frequencies};
 
 #[component]
 pub fn App() -> Html {
@@ -33,7 +33,8 @@ pub fn App() -> Html {
         let model = model.clone();
         use_memo(revision, move |_| {
             let start = telemetry::now();
-            let result = Analysis::new(&model).map_err(|e| e.to_string());
+            // Damped modes of a model with dashpots come just after the frame (below).
+            let result = Analysis::for_response(&model).map_err(|e| e.to_string());
             (Rc::new(result), telemetry::now() - start)
         })
     };
@@ -81,8 +82,57 @@ pub fn App() -> Html {
         });
     }
 
+    // With dashpots, each mode's exact damping needs the state-space eigenvalues, which the
+    // chart and the animation do not: they are computed right after this frame is painted, so
+    // an edit redraws at once and the ζ column follows.
+    let damped = use_state(|| None::<(u64, Rc<Vec<ModeDamping>>)>);
+    let latest = use_mut_ref(|| revision);
+    *latest.borrow_mut() = revision;
+    {
+        let (analysis, damped, latest) = (analysis.clone(), damped.clone(), latest.clone());
+        use_effect_with(revision, move |&revision| {
+            let exact = analysis
+                .0
+                .as_ref()
+                .as_ref()
+                .map(|a| a.modes.damping_is_exact())
+                .unwrap_or(true);
+            if !exact {
+                let later = wasm_bindgen::closure::Closure::once_into_js(move || {
+                    // A newer edit will schedule its own.
+                    if *latest.borrow() != revision {
+                        return;
+                    }
+                    let Ok(a) = analysis.0.as_ref() else { return };
+                    let start = telemetry::now();
+                    if let Ok(d) = statespace::mode_damping(&a.assembly, &a.modes) {
+                        telemetry::damped_modes(telemetry::now() - start);
+                        damped.set(Some((revision, Rc::new(d))));
+                    }
+                });
+                if let Some(w) = web_sys::window() {
+                    use wasm_bindgen::JsCast;
+                    let _ = w.set_timeout_with_callback_and_timeout_and_arguments_0(
+                        later.unchecked_ref(),
+                        0,
+                    );
+                }
+            }
+        });
+    }
+    let exact_damping = damped
+        .as_ref()
+        .filter(|(r, _)| *r == revision)
+        .map(|(_, d)| d.clone());
+
     let results = Results {
-        key: (revision, quantity, excitation.to_bits()),
+        key: (
+            revision,
+            quantity,
+            excitation.to_bits(),
+            exact_damping.is_some(),
+        ),
+        exact_damping,
         model,
         analysis: analysis.0.clone(),
         probes,

@@ -22,6 +22,8 @@ pub fn ModesTable(props: &Props) -> Html {
     };
     let modes = &analysis.modes;
     let proportional = modes.proportional;
+    // Exact damping; with dashpots it arrives a moment after the frequencies.
+    let damping = props.results.damping();
     let rows = (0..modes.len()).map(|i| {
         let selected = state.view.mode == i && state.view.animation == Animation::Mode;
         let onclick = {
@@ -31,12 +33,14 @@ pub fn ModesTable(props: &Props) -> Html {
                 state.dispatch(Action::SetAnimation(Animation::Mode));
             })
         };
-        let d = modes.damping[i];
-        let zeta = match (modes.rigid[i], d.ratio, d.overdamped) {
-            (true, _, _) => "—".to_owned(),
-            (_, Some(z), _) => format!("{} %", sig(100.0 * z, 3)),
-            (_, None, true) => "overdamped".to_owned(),
-            _ => "—".to_owned(),
+        let zeta = match damping.map(|d| d[i]) {
+            _ if modes.rigid[i] => "—".to_owned(),
+            None => "…".to_owned(),
+            Some(d) => match (d.ratio, d.overdamped) {
+                (Some(z), _) => format!("{} %", sig(100.0 * z, 3)),
+                (None, true) => "overdamped".to_owned(),
+                _ => "—".to_owned(),
+            },
         };
         let frequency = if modes.rigid[i] { "0 (rigid)".to_owned() } else { sig(modes.frequency_hz(i), 4) };
         html! {
@@ -54,7 +58,7 @@ pub fn ModesTable(props: &Props) -> Html {
     });
     html! {
         <div class="modes">
-            <table class="modes-table" id="modes-table">
+            <table class="modes-table" id="modes-table" aria-busy={damping.is_none().to_string()}>
                 <thead>
                     <tr><th scope="col">{ "mode" }</th><th scope="col" class="num">{ "f (Hz)" }</th><th scope="col" class="num">{ "ζ" }</th><th scope="col">{ "motion" }</th></tr>
                 </thead>

@@ -9,8 +9,9 @@ use crate::solver::{Analysis, Response, Solution};
 
 #[derive(Clone)]
 pub struct Results {
-    /// (revision, quantity, excitation frequency bits): what these results were computed for.
-    pub key: (u64, crate::solver::Quantity, u64),
+    /// (revision, quantity, excitation frequency bits, exact damping ready): what these results
+    /// were computed for.
+    pub key: (u64, crate::solver::Quantity, u64, bool),
     pub model: Rc<Model>,
     /// The analysis, or why it could not be done.
     pub analysis: Rc<Result<Analysis, String>>,
@@ -19,6 +20,21 @@ pub struct Results {
     pub response: Rc<Option<Response>>,
     /// Every DOF's response at the excitation frequency.
     pub forced: Rc<Option<Solution>>,
+    /// With dashpots: each mode's exact damping, once computed for this revision.
+    pub exact_damping: Option<Rc<Vec<crate::solver::ModeDamping>>>,
+}
+
+impl Results {
+    /// Each mode's damping if it is known exactly (always with Rayleigh damping), else `None`
+    /// while the state-space eigenvalues are being computed.
+    pub fn damping(&self) -> Option<&[crate::solver::ModeDamping]> {
+        let modes = &self.analysis.as_ref().as_ref().ok()?.modes;
+        if modes.damping_is_exact() {
+            Some(&modes.damping)
+        } else {
+            self.exact_damping.as_deref().map(|d| d.as_slice())
+        }
+    }
 }
 
 impl PartialEq for Results {

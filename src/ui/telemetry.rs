@@ -94,3 +94,19 @@ pub fn frame_drawn() {
         .unwrap_or(0.0);
     let _ = js_sys::Reflect::set(&o, &key, &JsValue::from_f64(count + 1.0));
 }
+
+/// Records how long the exact damped modes of a model with dashpots took (ms).
+pub fn damped_modes(ms: f64) {
+    let Some(o) = store() else { return };
+    let _ = js_sys::Reflect::set(
+        &o,
+        &JsValue::from_str("lastDampedModesMs"),
+        &JsValue::from_f64(ms),
+    );
+    let key = JsValue::from_str("dampedModes");
+    let count = js_sys::Reflect::get(&o, &key)
+        .ok()
+        .and_then(|v| v.as_f64())
+        .unwrap_or(0.0);
+    let _ = js_sys::Reflect::set(&o, &key, &JsValue::from_f64(count + 1.0));
+}
