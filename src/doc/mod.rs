@@ -187,7 +187,8 @@ impl AppState {
                     return None;
                 }
                 analysis.outputs.push(output);
-                return self.replaced(file);
+                let model = Model::check(&file).ok()?;
+                return Some(self.replaced(file, &model));
             }
             Action::RemoveOutput(i) => {
                 let mut file = (*self.file).clone();
@@ -196,7 +197,8 @@ impl AppState {
                     return None;
                 }
                 outputs.remove(i);
-                let mut next = self.replaced(file)?;
+                let model = Model::check(&file).ok()?;
+                let mut next = self.replaced(file, &model);
                 next.view.hidden = self
                     .view
                     .hidden
@@ -241,10 +243,9 @@ impl AppState {
         AppState::with_model(file, model, source, self.revision + 1, self.document + 1)
     }
 
-    /// The state with a new, valid document; view settings that depend on the model are
-    /// brought back into range.
-    fn replaced(&self, file: ModelFile) -> Option<AppState> {
-        let model = Model::check(&file).ok()?;
+    /// The state with a new document, `model` being its checked form; view settings that
+    /// depend on the model are brought back into range.
+    fn replaced(&self, file: ModelFile, model: &Model) -> AppState {
         let mut next = self.clone();
         next.file = Rc::new(file);
         next.revision += 1;
@@ -257,7 +258,7 @@ impl AppState {
             .map(|b| b.free.iter().filter(|&&f| f).count())
             .sum();
         next.view.mode = next.view.mode.min(dofs.saturating_sub(1));
-        Some(next)
+        next
     }
 
     fn edited(&self, target: Target, key: String, text: String) -> AppState {
@@ -286,7 +287,7 @@ impl AppState {
             return next;
         }
         match Model::check(&file) {
-            Ok(_) => self.replaced(file).expect("checked above"),
+            Ok(model) => self.replaced(file, &model),
             Err(e) => refuse(message_for(&e, target, &key)),
         }
     }
