@@ -39,18 +39,10 @@ pub fn recompute(name: &str, dofs: usize, analysis_ms: f64, response_ms: f64) {
     };
     let entry = js_sys::Object::new();
     let _ = js_sys::Reflect::set(&entry, &"model".into(), &JsValue::from_str(name));
-    let _ = js_sys::Reflect::set(&entry, &"dofs".into(), &JsValue::from_f64(dofs as f64));
-    let _ = js_sys::Reflect::set(&entry, &"ms".into(), &JsValue::from_f64(ms));
-    let _ = js_sys::Reflect::set(
-        &entry,
-        &"analysisMs".into(),
-        &JsValue::from_f64(analysis_ms),
-    );
-    let _ = js_sys::Reflect::set(
-        &entry,
-        &"responseMs".into(),
-        &JsValue::from_f64(response_ms),
-    );
+    set(&entry, "dofs", dofs as f64);
+    set(&entry, "ms", ms);
+    set(&entry, "analysisMs", analysis_ms);
+    set(&entry, "responseMs", response_ms);
     if let Ok(list) = list.dyn_into::<js_sys::Array>() {
         list.push(&entry);
     }
@@ -58,55 +50,42 @@ pub fn recompute(name: &str, dofs: usize, analysis_ms: f64, response_ms: f64) {
 
 use wasm_bindgen::JsCast;
 
-/// Records a chart drawing: the first one's time since navigation, and each one's duration.
-pub fn chart_drawn(ms: f64) {
-    let Some(o) = store() else { return };
-    let first = JsValue::from_str("firstChartMs");
-    if js_sys::Reflect::get(&o, &first)
-        .map(|v| v.is_undefined())
-        .unwrap_or(true)
-    {
-        let _ = js_sys::Reflect::set(&o, &first, &JsValue::from_f64(now()));
-    }
-    let _ = js_sys::Reflect::set(
-        &o,
-        &JsValue::from_str("lastChartDrawMs"),
-        &JsValue::from_f64(ms),
-    );
-    let count = js_sys::Reflect::get(&o, &JsValue::from_str("charts"))
+/// Sets `key` of a JS object to `value`.
+fn set(o: &js_sys::Object, key: &str, value: f64) {
+    let _ = js_sys::Reflect::set(o, &JsValue::from_str(key), &JsValue::from_f64(value));
+}
+
+/// Adds one to the counter `key` of a JS object.
+fn count(o: &js_sys::Object, key: &str) {
+    let n = js_sys::Reflect::get(o, &JsValue::from_str(key))
         .ok()
         .and_then(|v| v.as_f64())
         .unwrap_or(0.0);
-    let _ = js_sys::Reflect::set(
-        &o,
-        &JsValue::from_str("charts"),
-        &JsValue::from_f64(count + 1.0),
-    );
+    set(o, key, n + 1.0);
+}
+
+/// Records a chart drawing: the first one's time since navigation, and each one's duration.
+pub fn chart_drawn(ms: f64) {
+    let Some(o) = store() else { return };
+    if js_sys::Reflect::get(&o, &JsValue::from_str("firstChartMs"))
+        .map(|v| v.is_undefined())
+        .unwrap_or(true)
+    {
+        set(&o, "firstChartMs", now());
+    }
+    set(&o, "lastChartDrawMs", ms);
+    count(&o, "charts");
 }
 
 /// Counts animation frames drawn (the browser test reads it to see the loop run and stop).
 pub fn frame_drawn() {
     let Some(o) = store() else { return };
-    let key = JsValue::from_str("frames");
-    let count = js_sys::Reflect::get(&o, &key)
-        .ok()
-        .and_then(|v| v.as_f64())
-        .unwrap_or(0.0);
-    let _ = js_sys::Reflect::set(&o, &key, &JsValue::from_f64(count + 1.0));
+    count(&o, "frames");
 }
 
 /// Records how long the exact damped modes of a model with dashpots took (ms).
 pub fn damped_modes(ms: f64) {
     let Some(o) = store() else { return };
-    let _ = js_sys::Reflect::set(
-        &o,
-        &JsValue::from_str("lastDampedModesMs"),
-        &JsValue::from_f64(ms),
-    );
-    let key = JsValue::from_str("dampedModes");
-    let count = js_sys::Reflect::get(&o, &key)
-        .ok()
-        .and_then(|v| v.as_f64())
-        .unwrap_or(0.0);
-    let _ = js_sys::Reflect::set(&o, &key, &JsValue::from_f64(count + 1.0));
+    set(&o, "lastDampedModesMs", ms);
+    count(&o, "dampedModes");
 }
