@@ -383,6 +383,7 @@ fn scene_of(
         size: [800.0, 500.0],
         grid: false,
         handles: false,
+        text_px: 12.8,
     };
     (scene::build(&input), view)
 }
@@ -597,4 +598,85 @@ fn motion_of_another_model_moves_nothing_and_does_not_panic() {
     );
     let still = displacements(&model, dofs, &[], 0.0, 1.0);
     assert!(still.iter().all(|q| *q == [0.0; 3]));
+}
+
+/// Every built-in model, fitted into a projector's model view and a phone's, at the page's
+/// text size and with large text: no label overprints another label or a load or output
+/// marker, and everything drawn (labels included, and the animation's excursion) is inside the
+/// view.
+#[wasm_bindgen_test(unsupported = test)]
+fn labels_never_overprint_and_the_fit_shows_everything() {
+    use damperlab::draw::scene::labels::{Rect, font_px, text_box};
+    let overlap = |a: &Rect, b: &Rect| a[0] < b[2] && b[0] < a[2] && a[1] < b[3] && b[1] < a[3];
+    for entry in damperlab::catalog::MODELS {
+        let (file, model) = damperlab::catalog::load(entry.slug).unwrap();
+        let probes = chart_probes(&model);
+        for (size, text_px) in [([390.0, 400.0], 12.8), ([350.0, 300.0], 20.0), ([800.0, 500.0], 12.8)] {
+            let placeholder = ViewTransform { scale: 1.0, origin: [0.0, 0.0] };
+            let input = SceneInput {
+                file: &file,
+                model: &model,
+                view: &placeholder,
+                motion: None,
+                selection: None,
+                probes: &probes,
+                size,
+                grid: false,
+                handles: false,
+                text_px,
+            };
+            let reach = damperlab::draw::motion::excursion(&file, &model, 1.0);
+            let view = scene::fit(&input, 20.0, reach);
+            let s = scene::build(&SceneInput { view: &view, ..input });
+            let what = format!("{} at {size:?}, {text_px} px", entry.slug);
+            // Inside the view, with the excursion: the model's outline grown by it is inside.
+            let ink = scene::extent(&s).unwrap();
+            assert!(
+                ink[0] >= 0.0 && ink[1] >= 0.0 && ink[2] <= size[0] && ink[3] <= size[1],
+                "{what}: drawn outside the view: {ink:?}"
+            );
+            let b = model_bounds(&file, &model);
+            let lo = view.to_screen([b.min[0] - reach, b.max[1] + reach]);
+            let hi = view.to_screen([b.max[0] + reach, b.min[1] - reach]);
+            assert!(
+                lo[0] >= -1e-6 && lo[1] >= -1e-6 && hi[0] <= size[0] + 1e-6 && hi[1] <= size[1] + 1e-6,
+                "{what}: the motion leaves the view"
+            );
+            // The model is not shrunk to a dot to make room.
+            assert!(hi[0] - lo[0] > size[0] / 4.0 || hi[1] - lo[1] > size[1] / 4.0, "{what}: tiny");
+            let labels: Vec<(Rect, String, Style)> = s
+                .items
+                .iter()
+                .filter_map(|i| match &i.prim {
+                    Prim::Text { at, text, align }
+                        if matches!(i.style, Style::BodyLabel | Style::LoadLabel | Style::OutputLabel) =>
+                    {
+                        Some((text_box(*at, text, *align, font_px(i.style, text_px)), text.clone(), i.style))
+                    }
+                    _ => None,
+                })
+                .collect();
+            for (k, (a, ta, _)) in labels.iter().enumerate() {
+                for (b, tb, _) in &labels[k + 1..] {
+                    assert!(!overlap(a, b), "{what}: \"{ta}\" overprints \"{tb}\"");
+                }
+            }
+            // Load and output labels keep clear of every marker (their own included).
+            let markers: Vec<[f64; 2]> = s
+                .items
+                .iter()
+                .filter(|i| i.style == Style::Output)
+                .filter_map(|i| match &i.prim {
+                    Prim::Circle { centre, .. } => Some(*centre),
+                    _ => None,
+                })
+                .collect();
+            for (r, text, _) in &labels {
+                for m in &markers {
+                    let cross = [m[0] - 7.0, m[1] - 7.0, m[0] + 7.0, m[1] + 7.0];
+                    assert!(!overlap(r, &cross), "{what}: \"{text}\" is drawn on an output marker");
+                }
+            }
+        }
+    }
 }

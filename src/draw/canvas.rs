@@ -4,7 +4,46 @@
 use wasm_bindgen::{JsCast, JsValue};
 use web_sys::{CanvasRenderingContext2d, HtmlCanvasElement};
 
+use super::scene::labels::font_px;
 use super::scene::{Align, Item, Prim, Scene, Style};
+
+/// How big the view's text and how thick its lines: the page's font size, and more of both
+/// with "large text" for the back of a lecture hall.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Legibility {
+    /// The size of ordinary text (px).
+    pub text_px: f64,
+    /// A factor on every line's width.
+    pub line: f64,
+}
+
+impl Legibility {
+    /// From the page's font size (px) and the large-text toggle.
+    pub fn new(page_font_px: f64, large: bool) -> Legibility {
+        let page = if page_font_px.is_finite() && page_font_px > 0.0 {
+            page_font_px
+        } else {
+            16.0
+        };
+        if large {
+            Legibility {
+                text_px: page.max(20.0),
+                line: 1.6,
+            }
+        } else {
+            Legibility {
+                text_px: 0.8 * page,
+                line: 1.0,
+            }
+        }
+    }
+}
+
+impl Default for Legibility {
+    fn default() -> Self {
+        Legibility::new(16.0, false)
+    }
+}
 
 /// The colour of the selection highlight (Okabe–Ito orange).
 pub const SELECTED: &str = "#E69F00";
@@ -14,7 +53,8 @@ struct Look {
     fill: Option<&'static str>,
     width: f64,
     dash: &'static [f64],
-    font: &'static str,
+    /// The font's weight (its size follows the page's text: [`font_px`]).
+    weight: &'static str,
 }
 
 fn look(style: Style) -> Look {
@@ -23,7 +63,7 @@ fn look(style: Style) -> Look {
         fill: None,
         width: 1.5,
         dash: &[],
-        font: "12px system-ui, sans-serif",
+        weight: "400",
     };
     match style {
         Style::Ghost => Look {
@@ -41,7 +81,7 @@ fn look(style: Style) -> Look {
         Style::BodyLabel => Look {
             stroke: None,
             fill: Some("#0d2236"),
-            font: "600 13px system-ui, sans-serif",
+            weight: "600",
             ..plain
         },
         Style::Spring => Look {
@@ -75,7 +115,6 @@ fn look(style: Style) -> Look {
         Style::LoadLabel => Look {
             stroke: None,
             fill: Some("#8e2a6b"),
-            font: "11px system-ui, sans-serif",
             ..plain
         },
         Style::Output => Look {
@@ -86,14 +125,12 @@ fn look(style: Style) -> Look {
         Style::OutputLabel => Look {
             stroke: None,
             fill: Some("#005e45"),
-            font: "11px system-ui, sans-serif",
             ..plain
         },
         Style::ScaleBar => Look {
             stroke: Some("#222"),
             fill: Some("#222"),
             width: 1.5,
-            font: "12px system-ui, sans-serif",
             ..plain
         },
         Style::Grid => Look {
@@ -122,7 +159,6 @@ fn look(style: Style) -> Look {
         Style::DraftLabel => Look {
             stroke: None,
             fill: Some("#0d2236"),
-            font: "12px system-ui, sans-serif",
             ..plain
         },
     }
@@ -143,6 +179,7 @@ pub fn render(
     scene: &Scene,
     size: [f64; 2],
     dpr: f64,
+    legibility: Legibility,
 ) -> Result<(), JsValue> {
     let ctx = context(canvas)?;
     ctx.set_transform(dpr, 0.0, 0.0, dpr, 0.0, 0.0)?;
@@ -162,7 +199,7 @@ pub fn render(
             ctx.set_line_dash(&array)?;
             dash = wanted;
         }
-        draw_item(&ctx, item)?;
+        draw_item(&ctx, item, legibility)?;
     }
     Ok(())
 }
@@ -180,13 +217,20 @@ fn path(ctx: &CanvasRenderingContext2d, points: &[[f64; 2]], closed: bool) {
     }
 }
 
-fn draw_item(ctx: &CanvasRenderingContext2d, item: &Item) -> Result<(), JsValue> {
+fn draw_item(
+    ctx: &CanvasRenderingContext2d,
+    item: &Item,
+    legibility: Legibility,
+) -> Result<(), JsValue> {
     let l = look(item.style);
-    ctx.set_line_width(if item.selected {
-        l.width + 1.5
-    } else {
-        l.width
-    });
+    ctx.set_line_width(
+        legibility.line
+            * if item.selected {
+                l.width + 1.5
+            } else {
+                l.width
+            },
+    );
     let stroke = if item.selected {
         Some(SELECTED)
     } else {
@@ -264,11 +308,13 @@ fn draw_item(ctx: &CanvasRenderingContext2d, item: &Item) -> Result<(), JsValue>
             ctx.fill();
         }
         Prim::Text { at, text, align } => {
-            ctx.set_font(l.font);
+            let px = font_px(item.style, legibility.text_px);
+            ctx.set_font(&format!("{} {px:.1}px system-ui, sans-serif", l.weight));
             ctx.set_text_baseline("middle");
             ctx.set_text_align(match align {
                 Align::Centre => "center",
                 Align::Left => "left",
+                Align::Right => "right",
             });
             if matches!(item.style, Style::BodyLabel | Style::DraftLabel) {
                 // A halo keeps the name readable over springs and outlines.

@@ -9,6 +9,7 @@
 
 pub mod advice;
 pub mod chart_data;
+pub mod cursor;
 pub mod design;
 pub mod format;
 pub mod interaction;

@@ -86,6 +86,15 @@ pub fn displacements(
         .collect()
 }
 
+/// The share of the model's size that the largest drawn motion takes at full amplitude.
+pub const LARGEST_MOTION: f64 = 0.12;
+
+/// The largest drawn displacement (m, on the model's scale) at `amplitude` (0..1): what a fit
+/// leaves room for around an animated model.
+pub fn excursion(file: &ModelFile, model: &Model, amplitude: f64) -> f64 {
+    amplitude * LARGEST_MOTION * model_bounds(file, model).size()
+}
+
 /// The display scale that makes the largest point motion `amplitude × 12 %` of the model's
 /// size (`amplitude` in 0..1); 0 when nothing moves.
 pub fn display_scale(
@@ -97,7 +106,7 @@ pub fn display_scale(
 ) -> f64 {
     let largest = largest_motion(file, model, dofs, x);
     if largest > 0.0 && largest.is_finite() {
-        amplitude * 0.12 * model_bounds(file, model).size() / largest
+        excursion(file, model, amplitude) / largest
     } else {
         0.0
     }

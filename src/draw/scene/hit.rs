@@ -2,7 +2,8 @@
 //! drawn, so what is clicked is what is seen.
 
 use super::symbols::{add, mul, norm, sub};
-use super::{Align, Item, Prim, Scene, Target};
+use super::labels::{font_px, text_box};
+use super::{Item, Prim, Scene, Target};
 use crate::doc::Handle;
 
 /// Distance from `p` to the segment `a`–`b`.
@@ -48,7 +49,7 @@ fn inside(p: [f64; 2], polygon: &[[f64; 2]]) -> bool {
 }
 
 /// Distance in px from `p` to an item's ink (0 inside a closed shape).
-fn distance(p: [f64; 2], item: &Item) -> f64 {
+fn distance(p: [f64; 2], item: &Item, text_px: f64) -> f64 {
     match &item.prim {
         Prim::Polygon(points) => {
             if inside(p, points) {
@@ -65,13 +66,8 @@ fn distance(p: [f64; 2], item: &Item) -> f64 {
         Prim::Circle { centre, radius } => (norm(sub(p, *centre)) - radius).max(0.0),
         Prim::Arrow { from, to } => segment_distance(p, *from, *to),
         Prim::Text { at, text, align } => {
-            // About the text's box: 7 px per character, 14 px high, where the text is drawn.
-            let width = 7.0 * text.chars().count() as f64;
-            let left = match align {
-                Align::Centre => at[0] - 0.5 * width,
-                Align::Left => at[0],
-            };
-            if p[0] >= left - 2.0 && p[0] <= left + width + 2.0 && (p[1] - at[1]).abs() <= 8.0 {
+            let r = text_box(*at, text, *align, font_px(item.style, text_px));
+            if p[0] >= r[0] - 2.0 && p[0] <= r[2] + 2.0 && p[1] >= r[1] && p[1] <= r[3] {
                 0.0
             } else {
                 f64::INFINITY
@@ -91,7 +87,7 @@ pub fn hit(scene: &Scene, p: [f64; 2], tolerance: f64) -> Option<Target> {
     let mut best: Option<(f64, usize, Target)> = None;
     for (index, item) in scene.items.iter().enumerate() {
         let Some(target) = item.target else { continue };
-        let d = distance(p, item);
+        let d = distance(p, item, scene.text_px);
         if d > tolerance {
             continue;
         }
@@ -120,7 +116,7 @@ pub fn hit_handle(scene: &Scene, p: [f64; 2], tolerance: f64) -> Option<Handle> 
         if matches!(item.prim, Prim::Polyline(_)) {
             continue;
         }
-        let d = distance(p, item);
+        let d = distance(p, item, scene.text_px);
         if d <= tolerance && best.is_none_or(|(b, _)| d <= b) {
             best = Some((d, handle));
         }

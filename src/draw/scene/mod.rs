@@ -41,6 +41,7 @@ pub enum Prim {
 pub enum Align {
     Centre,
     Left,
+    Right,
 }
 
 /// How an item looks; the renderer owns the colours.
@@ -83,6 +84,8 @@ pub struct Item {
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Scene {
     pub items: Vec<Item>,
+    /// The size of ordinary text (px) that the labels were placed for.
+    pub text_px: f64,
 }
 
 /// What to draw.
@@ -100,11 +103,17 @@ pub struct SceneInput<'a> {
     pub grid: bool,
     /// Draw the selected part's handles (the editor is unlocked).
     pub handles: bool,
+    /// The size of the view's text (px): the page's, larger with "large text".
+    pub text_px: f64,
 }
 
+mod fit;
 mod handles;
 mod hit;
+pub mod labels;
 mod symbols;
+
+pub use fit::{extent, fit};
 
 pub use handles::{HANDLE_PX, TURN_ARM_PX, handles};
 pub use hit::{HIT_TOLERANCE, TOUCH_TOLERANCE, hit, hit_handle};
@@ -137,7 +146,10 @@ impl SceneInput<'_> {
 
 /// Builds the scene.
 pub fn build(input: &SceneInput) -> Scene {
-    let mut s = Scene::default();
+    let mut s = Scene {
+        items: Vec::new(),
+        text_px: input.text_px,
+    };
     if input.grid {
         grid(input, &mut s);
     }
@@ -220,10 +232,9 @@ pub fn build(input: &SceneInput) -> Scene {
         for prim in load_prims(spec, p, turn) {
             push(prim, Style::Load, target);
         }
-        let label_at = add(p, [8.0, 16.0]);
         push(
             Prim::Text {
-                at: label_at,
+                at: p,
                 text: load.id.clone(),
                 align: Align::Left,
             },
@@ -258,7 +269,7 @@ pub fn build(input: &SceneInput) -> Scene {
         );
         push(
             Prim::Text {
-                at: add(p, [9.0, -7.0]),
+                at: p,
                 text: probe.label.clone(),
                 align: Align::Left,
             },
@@ -289,6 +300,8 @@ pub fn build(input: &SceneInput) -> Scene {
         Style::ScaleBar,
         None,
     );
+
+    labels::place(&mut s, input.text_px, input.size);
 
     if input.handles
         && let Some(target) = input.selection

@@ -7,15 +7,16 @@ use std::rc::Rc;
 use web_sys::HtmlCanvasElement;
 
 use crate::doc::Target;
+use crate::draw::canvas::Legibility;
 use crate::draw::interaction::Overlay;
-use crate::draw::motion::{displacements, model_bounds};
+use crate::draw::motion::{displacements, excursion, model_bounds};
 use crate::draw::scene::{self, Align, Item, Prim, Scene, SceneInput, Style};
-use crate::draw::view::ViewTransform;
+use crate::draw::view::{Bounds, ViewTransform};
 use crate::model::{C64, Model, ModelFile, Probe};
 use crate::solver::DofMap;
 
 /// Margin around a fitted model (px).
-pub const FIT_MARGIN: f64 = 36.0;
+pub const FIT_MARGIN: f64 = 20.0;
 
 pub struct Painter {
     pub canvas: Option<HtmlCanvasElement>,
@@ -25,6 +26,8 @@ pub struct Painter {
     /// Complex DOF amplitudes being animated (empty: at rest).
     pub motion: Vec<C64>,
     pub scale: f64,
+    /// The animation's amplitude (0..1): a fit leaves room for the motion it draws.
+    pub amplitude: f64,
     pub selection: Option<Target>,
     pub probes: Rc<Vec<Probe>>,
     /// Editing is allowed (not present mode): draw the grid and the handles.
@@ -37,6 +40,10 @@ pub struct Painter {
     /// The user moved the view since the last fit: keep it on resize.
     pub adjusted: bool,
     pub fitted_document: Option<u64>,
+    /// What the last fit fitted: the model's outline and the animation's excursion. A geometry
+    /// edit that changes them refits, unless the student moved the view.
+    pub fitted_for: Option<(Bounds, f64)>,
+    pub legibility: Legibility,
     pub phase: f64,
     pub overlay: Overlay,
     pub scene: Scene,
@@ -51,6 +58,7 @@ impl Painter {
             dofs: None,
             motion: Vec::new(),
             scale: 0.0,
+            amplitude: 0.0,
             selection: None,
             probes,
             editable: true,
@@ -60,21 +68,52 @@ impl Painter {
             fitted: 1.0,
             adjusted: false,
             fitted_document: None,
+            fitted_for: None,
+            legibility: Legibility::default(),
             phase: 0.0,
             overlay: Overlay::default(),
             scene: Scene::default(),
         }
     }
 
+    /// What a fit now would fit: the model's outline and the animation's excursion (m).
+    pub fn fit_key(&self) -> (Bounds, f64) {
+        let moving = !self.motion.is_empty() && self.scale > 0.0;
+        let reach = if moving {
+            excursion(&self.file, &self.model, self.amplitude)
+        } else {
+            0.0
+        };
+        (model_bounds(&self.file, &self.model), reach)
+    }
+
+    /// Fits the whole model, its motion and its labels into the view.
     pub fn fit(&mut self) {
         if self.size[0] < 1.0 || self.size[1] < 1.0 {
             return;
         }
-        let bounds = model_bounds(&self.file, &self.model);
-        let view = ViewTransform::fit(bounds, self.size, FIT_MARGIN);
+        let key = self.fit_key();
+        let placeholder = ViewTransform {
+            scale: 1.0,
+            origin: [0.0, 0.0],
+        };
+        let input = SceneInput {
+            file: &self.file,
+            model: &self.model,
+            view: &placeholder,
+            motion: None,
+            selection: None,
+            probes: &self.probes,
+            size: self.size,
+            grid: false,
+            handles: false,
+            text_px: self.legibility.text_px,
+        };
+        let view = scene::fit(&input, FIT_MARGIN, key.1);
         self.fitted = view.scale;
         self.view = Some(view);
         self.adjusted = false;
+        self.fitted_for = Some(key);
     }
 
     /// Matches the canvas's backing store to its CSS size; refits if the user has not moved
@@ -119,11 +158,12 @@ impl Painter {
             size: self.size,
             grid: self.editable,
             handles: self.editable,
+            text_px: self.legibility.text_px,
         };
         self.scene = scene::build(&input);
         let mut shown = self.scene.clone();
         overlay_items(&self.overlay, self.size, &mut shown);
-        let _ = crate::draw::canvas::render(&canvas, &shown, self.size, self.dpr);
+        let _ = crate::draw::canvas::render(&canvas, &shown, self.size, self.dpr, self.legibility);
     }
 }
 
