@@ -46,6 +46,20 @@ pub fn load(slug: &str) -> Result<(ModelFile, Model), ModelError> {
     Model::from_json(entry.json)
 }
 
+/// The built-in model that `file` is, unchanged (every number the same, bit for bit), if any.
+/// Reads the catalog each time (a fraction of a millisecond): call it when it matters (a link
+/// is made, another model opens), not on every frame.
+pub fn unchanged(file: &ModelFile) -> Option<&'static str> {
+    let json = serde_json::to_string(file).ok()?;
+    MODELS.iter().find_map(|entry| {
+        let builtin = ModelFile::from_json(entry.json).ok()?;
+        // Equality of the written JSON is equality of every number's bits (shortest
+        // round-trip printing), which `==` on f64 is not (0.0 == -0.0).
+        (builtin.name == file.name && serde_json::to_string(&builtin).ok()? == json)
+            .then_some(entry.slug)
+    })
+}
+
 /// A generated planar chain of `bodies` blocks (all three DOFs each), for benchmarks and
 /// performance measurements: each block sits on a bushing to ground and is joined to the next
 /// by a bushing, with Rayleigh damping; with `dashpots`, every third block also has a

@@ -78,6 +78,8 @@ pub enum Offer {
     BackToOwn,
     /// Keep the shared model as the student's own.
     AdoptShared,
+    /// Go back to the edited model the student left for another (kept in this browser).
+    BackToKept,
 }
 
 /// A message above the panels.
@@ -211,6 +213,9 @@ pub struct AppState {
     pub baseline: Option<Baseline>,
     /// The embed mode: only the model view and the chart.
     pub embed: bool,
+    /// Large text and thick lines for the back of a lecture hall (a preference of the device,
+    /// kept when another model opens).
+    pub large_text: bool,
 }
 
 /// Everything that can happen to the state.
@@ -230,6 +235,9 @@ pub enum Action {
         file: Box<ModelFile>,
         view: View,
         notice: Option<Notice>,
+        /// [`Source::Link`] while the student has a model of their own to keep (autosave
+        /// waits); else what it is (a built-in model, a shared file), as any model opened.
+        source: Source,
     },
     /// Keep the model opened from a link as the student's own (autosave takes it from now on).
     AdoptShared,
@@ -240,6 +248,7 @@ pub enum Action {
     },
     /// Show only the model view and the chart (a course page's frame).
     SetEmbed(bool),
+    SetLargeText(bool),
     /// Start from a stored document (autosave): no undo step, with a notice.
     Restore {
         file: Box<ModelFile>,
@@ -268,6 +277,9 @@ pub enum Action {
     RequestDelete(Target),
     ConfirmDelete,
     CancelDelete,
+    /// Escape: closes the topmost thing open (the question before a delete, the designer, the
+    /// chosen part's numbers, a notice).
+    Escape,
     Select(Option<Target>),
     SelectMode(usize),
     SetAnimation(Animation),
@@ -329,6 +341,7 @@ impl AppState {
             designer: Designer::default(),
             baseline: None,
             embed: false,
+            large_text: false,
         }
     }
 
@@ -342,6 +355,32 @@ impl AppState {
             file: self.file.clone(),
             source: self.source.clone(),
         }
+    }
+
+    /// Whether the document is the student's own, to be kept when another model opens:
+    /// anything but a shared model or an untouched built-in one (an edited built-in model is
+    /// theirs).
+    pub fn is_own(&self) -> bool {
+        match self.source {
+            Source::Link => false,
+            Source::Builtin(_) => catalog::unchanged(&self.file).is_none(),
+            Source::File(_) => true,
+            // A new model that is still empty holds nothing to keep.
+            Source::New => !self.file.bodies.is_empty(),
+        }
+    }
+
+    /// `opened`, saying that the student's edited model is kept when they had one.
+    fn switched(&self, mut opened: AppState) -> AppState {
+        if self.is_own() {
+            let name = self.file.name.clone().unwrap_or_else(|| "your model".to_owned());
+            opened.notice = Some(Notice {
+                text: format!("Your model “{name}” is kept in this browser."),
+                error: false,
+                offers: vec![Offer::BackToKept],
+            });
+        }
+        opened
     }
 
     pub fn can_undo(&self) -> bool {
@@ -358,7 +397,9 @@ impl AppState {
         let mut next = self.clone();
         match action {
             Action::OpenBuiltin(slug) => match catalog::load(&slug) {
-                Ok((file, model)) => return Some(self.opened(file, model, Source::Builtin(slug))),
+                Ok((file, model)) => {
+                    return Some(self.switched(self.opened(file, model, Source::Builtin(slug))));
+                }
                 Err(e) => {
                     next.notice = Some(Notice::error(format!(
                         "Cannot open the built-in model “{slug}”: {e}"
@@ -366,7 +407,9 @@ impl AppState {
                 }
             },
             Action::OpenText { name, text } => match Model::from_json(&text) {
-                Ok((file, model)) => return Some(self.opened(file, model, Source::File(name))),
+                Ok((file, model)) => {
+                    return Some(self.switched(self.opened(file, model, Source::File(name))));
+                }
                 Err(e) => {
                     next.notice = Some(Notice::error(format!(
                         "“{name}” was not opened — the current model is kept. {}",
@@ -379,11 +422,16 @@ impl AppState {
                 let Ok(model) = Model::check(&file) else {
                     unreachable!("an empty model is valid")
                 };
-                return Some(self.opened(file, model, Source::New));
+                return Some(self.switched(self.opened(file, model, Source::New)));
             }
-            Action::OpenShared { file, view, notice } => {
+            Action::OpenShared {
+                file,
+                view,
+                notice,
+                source,
+            } => {
                 let model = Model::check(&file).ok()?;
-                let mut opened = self.opened(*file, model, Source::Link);
+                let mut opened = self.opened(*file, model, source);
                 let dofs = opened
                     .model
                     .bodies
@@ -415,6 +463,7 @@ impl AppState {
                 return Some(self.opened(*file, model, source));
             }
             Action::SetEmbed(on) => next.embed = on,
+            Action::SetLargeText(on) => next.large_text = on,
             Action::Restore {
                 file,
                 source,
@@ -615,6 +664,17 @@ impl AppState {
             Action::ClearBaseline => next.baseline = None,
             Action::Notify(notice) => next.notice = Some(notice),
             Action::DismissNotice => next.notice = None,
+            Action::Escape => {
+                if next.pending_delete.is_some() {
+                    next.pending_delete = None;
+                } else if next.designer.open {
+                    next.designer.open = false;
+                } else if next.selection.is_some() {
+                    next.selection = None;
+                } else {
+                    next.notice = None;
+                }
+            }
         }
         (next != *self).then_some(next)
     }
@@ -631,6 +691,23 @@ impl AppState {
         next.tool_options = self.tool_options;
         next.present = self.present;
         next.embed = self.embed;
+        next.large_text = self.large_text;
+        // What still applies of the view stays: the chart's quantity and scale, the
+        // animation's settings, and a cursor the student moved, where it is inside the new
+        // model's range (else the new model's own excitation frequency).
+        let range = next.model.sweep;
+        let moved = self.view.excitation_hz.filter(|f| {
+            Some(*f) != self.model.excitation_hz && (range.f_min_hz..=range.f_max_hz).contains(f)
+        });
+        next.view = View {
+            excitation_hz: moved.or(next.view.excitation_hz),
+            quantity: self.view.quantity,
+            log_scale: self.view.log_scale,
+            amplitude: self.view.amplitude,
+            playing: self.view.playing,
+            animation: self.view.animation,
+            ..next.view
+        };
         // The designer stays as it was, but for where it acts: another model, other bodies.
         next.designer = Designer {
             host: None,

@@ -224,17 +224,9 @@ pub fn example_link(slug: &str, view: &LinkView) -> String {
     out
 }
 
-/// The built-in model that `file` is, unchanged (every number the same, bit for bit). Reads
-/// the catalog each time (a fraction of a millisecond): call it when a link is made.
+/// The built-in model that `file` is, unchanged: it gets a short link ([`catalog::unchanged`]).
 pub fn builtin_slug(file: &ModelFile) -> Option<&'static str> {
-    let json = serde_json::to_string(file).ok()?;
-    catalog::MODELS.iter().find_map(|entry| {
-        let builtin = ModelFile::from_json(entry.json).ok()?;
-        // Equality of the written JSON is equality of every number's bits (shortest
-        // round-trip printing), which `==` on f64 is not (0.0 == -0.0).
-        (builtin.name == file.name && serde_json::to_string(&builtin).ok()? == json)
-            .then_some(entry.slug)
-    })
+    catalog::unchanged(file)
 }
 
 /// Appends the view's non-default settings as `&key=value` (and `hz` whenever it is given).

@@ -42,7 +42,13 @@ fn in_text_field(e: &web_sys::KeyboardEvent) -> bool {
 pub fn App() -> Html {
     // The autosaved document (or the default), then whatever link the address carries.
     let boot = use_memo((), |_| {
-        let (state, autosave) = storage::startup();
+        let (mut state, autosave) = storage::startup();
+        // This device's preferences: large text; no animation that starts by itself when the
+        // system asks for reduced motion.
+        state.large_text = storage::large_text();
+        if storage::reduced_motion() {
+            state.view.playing = false;
+        }
         (share::opened(state, &share::fragment()), autosave)
     });
     let state: StateHandle = {
@@ -52,6 +58,17 @@ pub fn App() -> Html {
     let autosave_on = use_mut_ref(|| boot.1);
     let revision = state.revision;
     let quantity = state.view.quantity;
+
+    // Large text: the page's root font grows (every rem with it), and the canvases follow.
+    use_effect_with(state.large_text, |&on| {
+        if let Some(root) = web_sys::window()
+            .and_then(|w| w.document())
+            .and_then(|d| d.document_element())
+        {
+            let _ = root.class_list().toggle_with_force("large-text", on);
+        }
+        storage::set_large_text(on);
+    });
 
     // The latest state, for work scheduled outside a render.
     let latest = use_mut_ref(|| (*state).clone());
@@ -317,12 +334,31 @@ pub fn App() -> Html {
         );
     }
 
-    // Undo and redo for the whole page (a text field keeps its own).
+    // Leaving an edited model for another: it is kept in this browser (the notice and the model
+    // menu offer it back), before autosave stores the new one in its place.
+    {
+        let left = use_mut_ref(|| (*state).clone());
+        let state = state.clone();
+        use_effect_with(state.document, move |_| {
+            let before = left.replace((*state).clone());
+            if before.document != state.document && before.is_own() && state.source != Source::Link {
+                storage::park(&before);
+            }
+        });
+    }
+
+    // Undo and redo for the whole page (a text field keeps its own), and Escape.
     {
         let dispatcher = state.dispatcher();
         use_effect_with((), move |_| {
             let on_key = Closure::<dyn FnMut(web_sys::KeyboardEvent)>::new(
                 move |e: web_sys::KeyboardEvent| {
+                    // Escape closes what is open (the view and the share panel handle their own
+                    // first, and mark the event).
+                    if e.key() == "Escape" && !e.default_prevented() {
+                        dispatcher.dispatch(Action::Escape);
+                        return;
+                    }
                     if !(e.ctrl_key() || e.meta_key()) || e.alt_key() || in_text_field(&e) {
                         return;
                     }
@@ -441,7 +477,10 @@ pub fn App() -> Html {
                 { for failure }
                 <main class="layout">
                     <section class="panel panel-model" aria-labelledby="model-heading">
-                        <h2 id="model-heading">{ "Model" }</h2>
+                        <div class="model-head">
+                            <h2 id="model-heading">{ "Model" }</h2>
+                            { about(state.file.name.as_deref(), state.file.description.as_deref()) }
+                        </div>
                         <Toolbar />
                         { for confirm }
                         <ModelView results={results.clone()} />
@@ -521,6 +560,19 @@ fn notice_view(n: &Notice, state: &StateHandle) -> Html {
                     }),
                 )
             }
+            Offer::BackToKept => {
+                let state = state.clone();
+                (
+                    "Back to it".to_owned(),
+                    "notice-back-to-kept",
+                    Callback::from(move |_| match storage::parked() {
+                        Some((file, source)) => state.dispatch(Action::OpenStored { file, source }),
+                        None => state.dispatch(Action::Notify(Notice::error(
+                            "That model is no longer in this browser's storage.",
+                        ))),
+                    }),
+                )
+            }
             Offer::AdoptShared => {
                 let state = state.clone();
                 (
@@ -545,5 +597,23 @@ fn notice_view(n: &Notice, state: &StateHandle) -> Html {
             <span class="notice-offers">{ for offers }</span>
             <button type="button" class="icon-button" onclick={dismiss} aria-label="Dismiss this message">{ "×" }</button>
         </div>
+    }
+}
+
+/// The model's description for students: its first sentence beside the heading, the rest a
+/// click away.
+fn about(name: Option<&str>, description: Option<&str>) -> Html {
+    let Some(text) = description.map(str::trim).filter(|t| !t.is_empty()) else {
+        return html! {};
+    };
+    let label = format!("About {}", name.unwrap_or("this model"));
+    match text.split_once(". ") {
+        Some((first, rest)) if !rest.trim().is_empty() => html! {
+            <details class="about" id="model-about">
+                <summary aria-label={label}>{ format!("{first}.") }</summary>
+                <p>{ rest.to_owned() }</p>
+            </details>
+        },
+        _ => html! { <p class="about" id="model-about" aria-label={label}>{ text.to_owned() }</p> },
     }
 }

@@ -44,7 +44,7 @@ pub fn ChartView(props: &Props) -> Html {
     let canvas_ref = use_node_ref();
     let box_ref = use_node_ref();
     let geometry = use_mut_ref(|| None::<ChartGeometry>);
-    let dragging = use_mut_ref(|| false);
+    let dragging = use_mut_ref(|| Drag::Idle);
     let size = use_state(|| (0.0f64, 0.0f64, 1.0f64));
     let r = &props.results;
     let view = &state.view;
@@ -132,27 +132,57 @@ pub fn ChartView(props: &Props) -> Html {
             }
         })
     };
+    // A mouse or pen moves the cursor at once. A finger may be scrolling the page (the canvas
+    // leaves vertical pans to the browser): it moves the cursor when it drags sideways, or taps.
     let on_down = {
         let (set, dragging) = (set_from_x.clone(), dragging.clone());
         Callback::from(move |e: PointerEvent| {
-            *dragging.borrow_mut() = true;
+            let at = [e.offset_x() as f64, e.offset_y() as f64];
+            if e.pointer_type() == "touch" {
+                *dragging.borrow_mut() = Drag::Touch { from: at };
+                return;
+            }
+            *dragging.borrow_mut() = Drag::Moving;
             if let Some(t) = e.target_dyn_into::<web_sys::Element>() {
                 let _ = t.set_pointer_capture(e.pointer_id());
             }
-            set(e.offset_x() as f64);
+            set(at[0]);
         })
     };
     let on_move = {
         let (set, dragging) = (set_from_x.clone(), dragging.clone());
         Callback::from(move |e: PointerEvent| {
-            if *dragging.borrow() {
-                set(e.offset_x() as f64);
+            let at = [e.offset_x() as f64, e.offset_y() as f64];
+            let drag = *dragging.borrow();
+            match drag {
+                Drag::Moving => set(at[0]),
+                Drag::Touch { from } => {
+                    let (dx, dy) = (at[0] - from[0], at[1] - from[1]);
+                    if dx.abs() > 8.0 && dx.abs() > dy.abs() {
+                        *dragging.borrow_mut() = Drag::Moving;
+                        if let Some(t) = e.target_dyn_into::<web_sys::Element>() {
+                            let _ = t.set_pointer_capture(e.pointer_id());
+                        }
+                        set(at[0]);
+                    }
+                }
+                Drag::Idle => {}
             }
         })
     };
     let on_up = {
+        let (set, dragging) = (set_from_x.clone(), dragging.clone());
+        Callback::from(move |e: PointerEvent| {
+            let drag = std::mem::replace(&mut *dragging.borrow_mut(), Drag::Idle);
+            // A tap.
+            if let Drag::Touch { .. } = drag {
+                set(e.offset_x() as f64);
+            }
+        })
+    };
+    let on_cancel = {
         let dragging = dragging.clone();
-        Callback::from(move |_: PointerEvent| *dragging.borrow_mut() = false)
+        Callback::from(move |_: PointerEvent| *dragging.borrow_mut() = Drag::Idle)
     };
     let on_key = {
         let state = state.clone();
@@ -324,7 +354,7 @@ pub fn ChartView(props: &Props) -> Html {
             <div class="chart-box" ref={box_ref}>
                 <canvas ref={canvas_ref} id="chart-canvas" class="chart-canvas" tabindex="0" role="img"
                     aria-label="Frequency response: amplitude and phase against frequency. Drag, or use the arrow keys, to move the excitation frequency."
-                    onpointerdown={on_down} onpointermove={on_move} onpointerup={on_up} onkeydown={on_key} />
+                    onpointerdown={on_down} onpointermove={on_move} onpointerup={on_up} onpointercancel={on_cancel} onkeydown={on_key} />
             </div>
             <div class="chart-side">
                 { readout }
@@ -431,4 +461,14 @@ fn AddOutput() -> Html {
             }
         </form>
     }
+}
+
+/// A pointer on the chart.
+#[derive(Clone, Copy)]
+enum Drag {
+    Idle,
+    /// Moving the cursor.
+    Moving,
+    /// A finger down at `from` (px) that has not yet shown whether it scrolls or drags.
+    Touch { from: [f64; 2] },
 }

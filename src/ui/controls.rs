@@ -7,6 +7,8 @@ use super::StateHandle;
 use super::results::Results;
 use crate::doc::{Action, Animation};
 use crate::draw::format::sig;
+use crate::draw::motion::{LARGEST_MOTION, display_scale};
+use crate::solver::DofMap;
 
 #[derive(Properties, PartialEq)]
 pub struct Props {
@@ -46,6 +48,33 @@ pub fn AnimationControls(props: &Props) -> Html {
             }
         })
     };
+    // What the amplitude slider means: the forced response's true motion is magnified by a
+    // factor; a mode shape has no size of its own.
+    let scale_text = {
+        let dofs = DofMap::new(&state.model.bodies);
+        let motion = super::model_view::animated_motion(&state, &props.results, &dofs);
+        let scale = display_scale(&state.file, &state.model, &dofs, &motion, view.amplitude);
+        let exaggerated = view.amplitude >= 0.75;
+        match view.animation {
+            _ if scale <= 0.0 => String::new(),
+            Animation::Forced => format!(
+                "motion × {}{}",
+                sig(scale, 2),
+                if exaggerated {
+                    " — exaggerated: parts may seem to pass through each other"
+                } else if scale > 1.0 {
+                    " (exaggerated)"
+                } else {
+                    ""
+                }
+            ),
+            Animation::Mode => format!(
+                "largest motion drawn at {} % of the model's size (a mode shape has no size of its own){}",
+                sig(100.0 * LARGEST_MOTION * view.amplitude, 2),
+                if exaggerated { " — parts may seem to pass through each other" } else { "" }
+            ),
+        }
+    };
     html! {
         <div class="controls" role="group" aria-label="Animation">
             <fieldset class="animate-what">
@@ -59,13 +88,16 @@ pub fn AnimationControls(props: &Props) -> Html {
                     { format!(" forced response at {} Hz", sig(props.results.excitation_hz, 4)) }
                 </label>
             </fieldset>
-            <button type="button" id="play-pause" class="button" onclick={toggle} aria-pressed={(!view.playing).to_string()}>
+            // The button says what it does ("Pause" while playing); its state is the label.
+            <button type="button" id="play-pause" class="button" onclick={toggle}>
                 { if view.playing { "❚❚ Pause" } else { "▶ Play" } }
             </button>
             <label class="amplitude">
                 { "amplitude " }
-                <input type="range" id="amplitude" min="0" max="100" step="1" value={format!("{:.0}", view.amplitude * 100.0)} oninput={amplitude} />
+                <input type="range" id="amplitude" min="0" max="100" step="1" value={format!("{:.0}", view.amplitude * 100.0)} oninput={amplitude}
+                    aria-describedby="motion-scale" />
             </label>
+            <span class="motion-scale small muted" id="motion-scale">{ scale_text }</span>
         </div>
     }
 }

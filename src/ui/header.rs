@@ -83,10 +83,18 @@ pub fn file_name(name: &str) -> String {
     format!("{}.json", if slug.is_empty() { "model" } else { &slug })
 }
 
+/// The model menu's value for the kept model (no built-in model's slug has a colon).
+const KEPT: &str = ":kept";
+
 #[component]
 pub fn Header() -> Html {
     let state = use_context::<StateHandle>().expect("state context");
     let entries = use_memo((), |_| menu());
+    // The edited model the student left for another, kept in this browser (read again when
+    // the document changes).
+    let kept = use_memo(state.document, |_| {
+        super::storage::parked().map(|(f, _)| f.name.unwrap_or_else(|| "a model".to_owned()))
+    });
     let selected = match &state.source {
         Source::Builtin(slug) => slug.clone(),
         Source::File(_) | Source::New | Source::Link => String::new(),
@@ -97,7 +105,11 @@ pub fn Header() -> Html {
         Callback::from(move |e: Event| {
             let select: HtmlSelectElement = e.target_unchecked_into();
             let slug = select.value();
-            if !slug.is_empty() {
+            if slug == KEPT {
+                if let Some((file, source)) = super::storage::parked() {
+                    state.dispatch(Action::OpenStored { file, source });
+                }
+            } else if !slug.is_empty() {
                 state.dispatch(Action::OpenBuiltin(slug));
             }
         })
@@ -128,11 +140,19 @@ pub fn Header() -> Html {
     let sharing = use_state(|| false);
     let on_share = {
         let sharing = sharing.clone();
-        Callback::from(move |_| sharing.set(!*sharing))
+        Callback::from(move |_| {
+            if !*sharing {
+                super::focus_soon("#share-link");
+            }
+            sharing.set(!*sharing)
+        })
     };
     let close_share = {
         let sharing = sharing.clone();
-        Callback::from(move |_| sharing.set(false))
+        Callback::from(move |_| {
+            sharing.set(false);
+            super::focus_soon("#share");
+        })
     };
     // M, K and C with the DOF names, for a student to check the numbers in another tool.
     let export = |python: bool| {
@@ -176,6 +196,11 @@ pub fn Header() -> Html {
         Source::New => "made here".to_owned(),
         Source::Link => "from a shared link".to_owned(),
     };
+    let large_text = {
+        let state = state.clone();
+        let on = state.large_text;
+        Callback::from(move |_| state.dispatch(Action::SetLargeText(!on)))
+    };
     let new_model = {
         let state = state.clone();
         Callback::from(move |_| state.dispatch(Action::NewModel))
@@ -194,6 +219,9 @@ pub fn Header() -> Html {
                     { for entries.iter().map(|(slug, name)| html! {
                         <option value={*slug} selected={selected == *slug}>{ name.clone() }</option>
                     }) }
+                    if let Some(name) = kept.as_ref() {
+                        <option value={KEPT}>{ format!("Your kept model: {name}") }</option>
+                    }
                 </select>
                 <button type="button" class="button" id="new-model" onclick={new_model}
                     title="Start from nothing but ground (undo brings the current model back)">{ "New model" }</button>
@@ -204,6 +232,8 @@ pub fn Header() -> Html {
                 <button type="button" class="button" id="export-matlab" onclick={export(false)} title="M, K and C as a MATLAB/Octave script">{ "MATLAB" }</button>
                 <button type="button" class="button" id="share" onclick={on_share} aria-expanded={sharing.to_string()}>{ "Share…" }</button>
                 <span class="source">{ source }</span>
+                <button type="button" class="button large-text-toggle" id="large-text" aria-pressed={state.large_text.to_string()}
+                    onclick={large_text} title="Larger text and thicker lines, for the back of a lecture hall">{ "A+ Large text" }</button>
             </div>
         </header>
         if *sharing {

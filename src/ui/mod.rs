@@ -89,3 +89,24 @@ fn observe_size(
         drop(callback);
     }
 }
+
+/// Moves the keyboard focus to the first element matching `selector` once the page has
+/// rendered what was just dispatched (a part's first field, a panel's first control).
+pub fn focus_soon(selector: &'static str) {
+    let Some(window) = web_sys::window() else {
+        return;
+    };
+    let focus = wasm_bindgen::closure::Closure::once_into_js(move || {
+        if let Some(el) = web_sys::window()
+            .and_then(|w| w.document())
+            .and_then(|d| d.query_selector(selector).ok().flatten())
+            .and_then(|e| wasm_bindgen::JsCast::dyn_into::<web_sys::HtmlElement>(e).ok())
+        {
+            let _ = el.focus();
+        }
+    });
+    let _ = window.set_timeout_with_callback_and_timeout_and_arguments_0(
+        wasm_bindgen::JsCast::unchecked_ref(&focus),
+        0,
+    );
+}

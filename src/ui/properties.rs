@@ -17,8 +17,13 @@ pub fn Properties() -> Html {
         let selected = state.selection == Some(target);
         let onclick = {
             let state = state.clone();
-            Callback::from(move |_| {
-                state.dispatch(Action::Select(if selected { None } else { Some(target) }))
+            Callback::from(move |e: MouseEvent| {
+                state.dispatch(Action::Select(if selected { None } else { Some(target) }));
+                // Chosen with the keyboard (a click of no clicks), the part's numbers are what
+                // the student came for: its first field. (A tap keeps a phone's keyboard shut.)
+                if !selected && e.detail() == 0 {
+                    super::focus_soon("#inspector input, #inspector select");
+                }
             })
         };
         html! {

@@ -6,6 +6,7 @@
 
 use std::rc::Rc;
 
+use crate::draw::cursor::Extreme;
 use crate::doc::{AppState, chart_probes};
 use crate::draw::design::Plan;
 use crate::model::{Model, ModelFile, Probe};
@@ -191,6 +192,29 @@ impl Results {
         } else {
             self.exact_damping.as_deref().map(|d| d.as_slice())
         }
+    }
+
+    /// The next peak or notch of output `k`'s response beyond `from_hz` (above it when `up`),
+    /// refined on the response itself; `None` when there is none that way.
+    pub fn jump(&self, k: usize, from_hz: f64, up: bool, kind: Extreme) -> Option<f64> {
+        let a = self.analysis.as_ref().as_ref().ok()?;
+        let response = self.response.as_ref().as_ref()?;
+        let probe = self.probes.get(k)?;
+        let values: Vec<f64> = response
+            .values
+            .get(k)?
+            .iter()
+            .map(|v| v.map_or(f64::INFINITY, |x| x.norm()))
+            .collect();
+        let rows = a.assembly.probe_matrix(&self.model, std::slice::from_ref(probe));
+        let amplitude = |f: f64| {
+            a.response_at(&self.model, Some(&rows), &[f], response.quantity, Method::Auto)
+                .values
+                .first()
+                .and_then(|v| v.first().copied().flatten())
+                .map_or(f64::INFINITY, |x| x.norm())
+        };
+        crate::draw::cursor::next(&response.frequencies_hz, &values, from_hz, up, kind, amplitude)
     }
 }
 

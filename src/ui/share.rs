@@ -89,26 +89,31 @@ pub fn open_fragment(state: &AppState, fragment: &str) -> Vec<Action> {
                         Source::Builtin(_) => share::builtin_slug(&state.file).is_none(),
                         Source::File(_) | Source::New => true,
                     };
-                    let text = if own {
-                        "Opened a shared model — your own is kept in this browser."
-                    } else {
-                        "Opened a shared model."
+                    // With nothing of the student's to keep, a link's model opens as any
+                    // other (a built-in one quietly: the lecture's link is not news).
+                    let (source, notice) = match (own, m.example) {
+                        (true, _) => (
+                            Source::Link,
+                            Some(Notice {
+                                text: "Opened a shared model — your own is kept in this browser."
+                                    .to_owned(),
+                                error: false,
+                                offers: vec![Offer::BackToOwn, Offer::AdoptShared],
+                            }),
+                        ),
+                        (false, Some(slug)) => (Source::Builtin(slug.to_owned()), None),
+                        (false, None) => (
+                            Source::File("a shared link".to_owned()),
+                            Some(Notice::info("Opened a shared model.")),
+                        ),
                     };
-                    let mut offers = Vec::new();
-                    if own {
-                        offers.push(Offer::BackToOwn);
-                    }
-                    offers.push(Offer::AdoptShared);
                     vec![
                         embed,
                         Action::OpenShared {
                             file: Box::new(m.file),
                             view: page_view(&link.view, &state.view),
-                            notice: Some(Notice {
-                                text: text.to_owned(),
-                                error: false,
-                                offers,
-                            }),
+                            notice,
+                            source,
                         },
                     ]
                 }
@@ -207,8 +212,17 @@ pub fn SharePanel(props: &PanelProps) -> Html {
             html! { <p class="field-error" id="share-qr-dense">{ format!("No QR code: {e}") }</p> }
         }
     };
+    let on_key = {
+        let on_close = props.on_close.clone();
+        Callback::from(move |e: KeyboardEvent| {
+            if e.key() == "Escape" {
+                e.prevent_default();
+                on_close.emit(());
+            }
+        })
+    };
     html! {
-        <div class="share-panel" role="dialog" aria-labelledby="share-heading" id="share-panel">
+        <div class="share-panel" role="dialog" aria-labelledby="share-heading" id="share-panel" onkeydown={on_key}>
             <div class="designer-head">
                 <h2 id="share-heading">{ "Share this model" }</h2>
                 <button type="button" class="icon-button" onclick={close} aria-label="Close">{ "×" }</button>

@@ -82,9 +82,59 @@ pub fn save(state: &AppState) -> Result<(), String> {
 
 /// The student's own autosaved document, if the storage holds a readable one.
 pub fn stored() -> Option<(Box<crate::model::ModelFile>, crate::doc::Source)> {
-    let text = storage().ok()?.get_item(autosave::KEY).ok()??;
+    read(autosave::KEY)
+}
+
+/// The document stored under `key`, if it is readable.
+fn read(key: &str) -> Option<(Box<crate::model::ModelFile>, crate::doc::Source)> {
+    let text = storage().ok()?.get_item(key).ok()??;
     match autosave::decode(&text) {
         Stored::Document { file, source } => Some((file, source)),
         Stored::Unreadable(_) => None,
     }
+}
+
+/// Where the edited model the student left for another is kept.
+pub const PARKED_KEY: &str = "damperlab.autosave.left";
+
+/// Keeps `state`'s document, which the student is leaving for another model (silently when the
+/// storage refuses: undo still brings it back in this visit).
+pub fn park(state: &AppState) {
+    if let Ok(s) = storage() {
+        let _ = s.set_item(PARKED_KEY, &autosave::encode(&state.file, &state.source));
+    }
+}
+
+/// The model kept by [`park`], if there is a readable one.
+pub fn parked() -> Option<(Box<crate::model::ModelFile>, crate::doc::Source)> {
+    read(PARKED_KEY)
+}
+
+/// The key of the large-text preference ("1" when on).
+const LARGE_TEXT_KEY: &str = "damperlab.large-text";
+
+/// Whether this device asked for large text last time.
+pub fn large_text() -> bool {
+    storage()
+        .ok()
+        .and_then(|s| s.get_item(LARGE_TEXT_KEY).ok().flatten())
+        .is_some_and(|v| v == "1")
+}
+
+/// Remembers the large-text preference (silently: it is only a preference).
+pub fn set_large_text(on: bool) {
+    if let Ok(s) = storage() {
+        let _ = if on {
+            s.set_item(LARGE_TEXT_KEY, "1")
+        } else {
+            s.remove_item(LARGE_TEXT_KEY)
+        };
+    }
+}
+
+/// Whether the system asks for reduced motion (then the animation does not start by itself).
+pub fn reduced_motion() -> bool {
+    web_sys::window()
+        .and_then(|w| w.match_media("(prefers-reduced-motion: reduce)").ok().flatten())
+        .is_some_and(|m| m.matches())
 }

@@ -19,7 +19,8 @@ use super::StateHandle;
 use super::inspector::Inspector;
 use super::results::Results;
 use super::telemetry;
-use crate::doc::{Action, Animation, Edit, Tool};
+use crate::doc::{Action, Animation, AppState, Edit, Tool};
+use crate::draw::canvas::Legibility;
 use crate::draw::interaction::{Context, Interaction, Out, Pointer, PointerKind};
 use crate::draw::motion::display_scale;
 use crate::model::C64;
@@ -120,46 +121,26 @@ pub fn ModelView(props: &Props) -> Html {
             p.editable = !s.present;
             // The chart's outputs of the current document (the results may trail it).
             p.probes = Rc::new(crate::doc::chart_probes(&s.model));
-            // Results of an earlier revision still animate while their DOFs match the model's.
             let dofs = DofMap::new(&s.model.bodies);
-            let analysis = results
-                .analysis
-                .as_ref()
-                .as_ref()
-                .ok()
-                .filter(|a| a.assembly.dofs == dofs);
-            let view = &s.view;
-            p.motion = match (view.animation, analysis) {
-                (Animation::Mode, Some(a)) if view.mode < a.modes.len() => a
-                    .modes
-                    .shape(view.mode)
-                    .iter()
-                    .map(|v| C64::new(*v, 0.0))
-                    .collect(),
-                (Animation::Forced, Some(_)) => match results.forced.as_ref() {
-                    // At an undamped resonance the response is the resonant mode, growing.
-                    Some(sol) if !sol.resonant_modes.is_empty() => analysis
-                        .map(|a| {
-                            a.modes
-                                .shape(sol.resonant_modes[0])
-                                .iter()
-                                .map(|v| C64::new(*v, 0.0))
-                                .collect()
-                        })
-                        .unwrap_or_default(),
-                    Some(sol) if !sol.singular && sol.x.len() == dofs.len() => {
-                        sol.x.iter().copied().collect()
-                    }
-                    _ => Vec::new(),
-                },
-                _ => Vec::new(),
-            };
-            p.scale = display_scale(&p.file, &p.model, &dofs, &p.motion, view.amplitude);
+            p.motion = animated_motion(&s, &results, &dofs);
+            p.amplitude = s.view.amplitude;
+            p.scale = display_scale(&p.file, &p.model, &dofs, &p.motion, s.view.amplitude);
             p.dofs = Some(dofs);
+            let legibility = Legibility::new(font_size(p.canvas.as_ref()), s.large_text);
+            let refit_text = legibility != p.legibility;
+            p.legibility = legibility;
+            // Another model fits at once; an edit that changes the outline (or a larger
+            // amplitude) refits when its gesture ends, unless the student moved the view.
             if p.fitted_document != Some(s.document) {
                 p.fitted_document = Some(s.document);
                 p.fit();
+            } else if !p.adjusted
+                && s.gesture.is_none()
+                && (refit_text || p.fitted_for != Some(p.fit_key()))
+            {
+                p.fit();
             }
+            let view = &s.view;
             if !view.playing {
                 p.paint();
             }
@@ -197,14 +178,29 @@ pub fn ModelView(props: &Props) -> Html {
         });
     }
 
-    // Wheel zoom: a non-passive listener, so the page does not scroll under the cursor.
+    // Wheel zoom once the view has been clicked (it has the focus) or with Ctrl held; else the
+    // wheel scrolls the page as everywhere else, and the hint says how to zoom. A non-passive
+    // listener, so that a zoom does not also scroll the page.
     {
         let painter = painter.clone();
-        let canvas_ref = canvas_ref.clone();
+        let (canvas_ref, coords_ref) = (canvas_ref.clone(), coords_ref.clone());
         use_effect_with((), move |_| {
             let canvas = canvas_ref.cast::<HtmlCanvasElement>();
             let on_wheel =
                 Closure::<dyn FnMut(web_sys::WheelEvent)>::new(move |e: web_sys::WheelEvent| {
+                    let focused = web_sys::window()
+                        .and_then(|w| w.document())
+                        .and_then(|d| d.active_element())
+                        .zip(canvas_ref.cast::<web_sys::Element>())
+                        .is_some_and(|(a, c)| a == c);
+                    if !focused && !e.ctrl_key() {
+                        if let Some(el) = coords_ref.cast::<HtmlElement>() {
+                            el.set_text_content(Some(
+                                "Click the view (or hold Ctrl) to zoom with the wheel",
+                            ));
+                        }
+                        return;
+                    }
                     e.prevent_default();
                     let mut p = painter.borrow_mut();
                     if let Some(view) = p.view {
@@ -232,6 +228,63 @@ pub fn ModelView(props: &Props) -> Html {
                     let _ = c.remove_event_listener_with_callback(
                         "wheel",
                         on_wheel.as_ref().unchecked_ref(),
+                    );
+                }
+            }
+        });
+    }
+
+    // On a touch screen the canvas leaves vertical pans to the browser (`touch-action: pan-y`),
+    // so that a swipe over the view scrolls the page; a touch that grabs a part or a handle,
+    // draws with a tool, or pinches is the view's, and stops the scroll before it starts.
+    {
+        let (painter, canvas_ref, latest) = (painter.clone(), canvas_ref.clone(), latest.clone());
+        use_effect_with((), move |_| {
+            let canvas = canvas_ref.cast::<HtmlCanvasElement>();
+            let target = canvas.clone();
+            let on_touch = Closure::<dyn FnMut(web_sys::TouchEvent)>::new(
+                move |e: web_sys::TouchEvent| {
+                    let touches = e.touches();
+                    let ours = touches.length() >= 2 || {
+                        let s = latest.borrow();
+                        let p = painter.borrow();
+                        match (touches.get(0), target.as_ref()) {
+                            (Some(t), Some(c)) => {
+                                let r = c.get_bounding_client_rect();
+                                let at = [
+                                    t.client_x() as f64 - r.left(),
+                                    t.client_y() as f64 - r.top(),
+                                ];
+                                let tolerance = crate::draw::scene::TOUCH_TOLERANCE;
+                                !s.present
+                                    && (s.tool != Tool::Select
+                                        || crate::draw::scene::hit(&p.scene, at, tolerance)
+                                            .is_some()
+                                        || crate::draw::scene::hit_handle(&p.scene, at, tolerance)
+                                            .is_some())
+                            }
+                            _ => false,
+                        }
+                    };
+                    if ours {
+                        e.prevent_default();
+                    }
+                },
+            );
+            let options = web_sys::AddEventListenerOptions::new();
+            options.set_passive(false);
+            if let Some(c) = &canvas {
+                let _ = c.add_event_listener_with_callback_and_add_event_listener_options(
+                    "touchstart",
+                    on_touch.as_ref().unchecked_ref(),
+                    &options,
+                );
+            }
+            move || {
+                if let Some(c) = canvas {
+                    let _ = c.remove_event_listener_with_callback(
+                        "touchstart",
+                        on_touch.as_ref().unchecked_ref(),
                     );
                 }
             }
@@ -471,4 +524,41 @@ pub fn ModelView(props: &Props) -> Html {
         </p>
         </>
     }
+}
+
+/// What the model view animates for `s`: the selected mode's shape, or the forced response at
+/// the excitation frequency (at an undamped resonance, the resonant mode, growing). Results of
+/// an earlier revision still animate while their DOFs match the model's; otherwise nothing
+/// moves.
+pub fn animated_motion(s: &AppState, results: &Results, dofs: &DofMap) -> Vec<C64> {
+    let analysis = results
+        .analysis
+        .as_ref()
+        .as_ref()
+        .ok()
+        .filter(|a| a.assembly.dofs == *dofs);
+    let shape = |i: usize| -> Vec<C64> {
+        analysis
+            .filter(|a| i < a.modes.len())
+            .map(|a| a.modes.shape(i).iter().map(|v| C64::new(*v, 0.0)).collect())
+            .unwrap_or_default()
+    };
+    match (s.view.animation, analysis) {
+        (Animation::Mode, Some(_)) => shape(s.view.mode),
+        (Animation::Forced, Some(_)) => match results.forced.as_ref() {
+            Some(sol) if !sol.resonant_modes.is_empty() => shape(sol.resonant_modes[0]),
+            Some(sol) if !sol.singular && sol.x.len() == dofs.len() => sol.x.iter().copied().collect(),
+            _ => Vec::new(),
+        },
+        _ => Vec::new(),
+    }
+}
+
+/// The computed font size (px) of `element` (the page's text size where the canvas is).
+fn font_size(element: Option<&HtmlCanvasElement>) -> f64 {
+    element
+        .and_then(|e| web_sys::window()?.get_computed_style(e).ok()?)
+        .and_then(|style| style.get_property_value("font-size").ok())
+        .and_then(|v| v.trim_end_matches("px").parse::<f64>().ok())
+        .unwrap_or(16.0)
 }
