@@ -12,8 +12,19 @@
 //!   ω_t, `k_d = m_d ω_t²`, no dashpot — the main mass then stands still at ω_t, with two new
 //!   resonances either side;
 //! - Den Hartog's optimum for a damped absorber: `ω_d = ω_i / (1 + μ)`,
-//!   `c_d = 2 ζ m_d ω_i` with `ζ = sqrt(3μ / (8 (1 + μ)³))`, which makes the two peaks of the
+//!   `c_opt = 2 ζ m_d ω_i` with `ζ = sqrt(3μ / (8 (1 + μ)³))`, which makes the two peaks of the
 //!   main mass nearly equal and as low as a damper of that mass can make them.
+//!
+//! **The model's Rayleigh damping acts on the added damper too** (`C = αM + βK` is the whole
+//! model's): its spring gets `β k_d` in parallel, a dashpot across the spring like Den Hartog's
+//! own, and its mass `α m_d` on its absolute velocity, a dashpot to ground that Den Hartog's
+//! model does not have. The design accounts for the first exactly: Den Hartog's dashpot is
+//! `c_d = c_opt − β k_d`, so that the damping across the spring is his optimum (none when `β k_d`
+//! alone exceeds it, which [`DamperDesign::rayleigh_exceeds_optimum`] tells). The second no
+//! dashpot between host and damper can cancel; it is left as the model says, and reported
+//! ([`RayleighOnDamper`]): on the paper's block (α = 0.1 1/s) it is 1 % of `c_opt`. The paper's
+//! rule wants no damping at all; the Rayleigh damping still gives its damper a damping ratio
+//! `α/(2ω_d) + βω_d/2`, which keeps the main mass from standing quite still at the tuning.
 //!
 //! [`add_damper`] puts the designed damper into a model file: a body guided along n (so it
 //! adds one DOF and no rigid-body mode), a coil spring along n from P to it, and for Den
@@ -110,12 +121,40 @@ pub struct DamperDesign {
     pub mass: f64,
     /// Damper spring stiffness (N/m).
     pub stiffness: f64,
-    /// Damper dashpot (N·s/m); 0 for the paper's rule.
+    /// The damper's dashpot as added to the model (N·s/m): 0 for the paper's rule, for Den
+    /// Hartog `max(c_opt − β k_d, 0)`, his optimum less what the model's Rayleigh β already puts
+    /// across the spring.
     pub damping: f64,
+    /// The damping across the damper's spring the tuning asks for (N·s/m): Den Hartog's
+    /// `c_opt = 2 ζ m_d ω_i`, 0 for the paper's rule.
+    pub optimal_damping: f64,
+    /// What the model's Rayleigh damping adds to the damper.
+    pub rayleigh: RayleighOnDamper,
     /// The damper's own frequency `sqrt(k/m) / 2π` (Hz).
     pub tuned_frequency_hz: f64,
     /// Den Hartog's ζ, taken against the main mode's ω as Den Hartog does.
     pub zeta: Option<f64>,
+}
+
+/// The model's Rayleigh damping `C = αM + βK` on an added damper of mass m_d and spring k_d.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RayleighOnDamper {
+    /// `β k_d` (N·s/m): a dashpot in parallel with the damper's spring.
+    pub across_spring: f64,
+    /// `α m_d` (N·s/m): a dashpot from the damper mass to ground, on its absolute velocity.
+    pub to_ground: f64,
+    /// The damping ratio these give the damper on a still mount,
+    /// `(α m_d + β k_d) / (2 sqrt(k_d m_d)) = α/(2ω_d) + βω_d/2`.
+    pub zeta: f64,
+}
+
+impl DamperDesign {
+    /// Whether the model's Rayleigh β alone puts more damping across the damper's spring than
+    /// Den Hartog's optimum (then no dashpot is added, and the damper is overdamped for his
+    /// design).
+    pub fn rayleigh_exceeds_optimum(&self) -> bool {
+        self.tuning == Tuning::DenHartog && self.rayleigh.across_spring > self.optimal_damping
+    }
 }
 
 /// Den Hartog's optimal damping ratio (against the main system's frequency) for mass ratio μ.
@@ -237,7 +276,7 @@ pub fn design_damper(
         )));
     }
     let mass = mu * modal_mass;
-    let (target_frequency_hz, omega_d, damping, zeta) = match tuning {
+    let (target_frequency_hz, omega_d, optimal_damping, zeta) = match tuning {
         Tuning::Paper => (target_hz, target_hz * TAU, 0.0, None),
         Tuning::DenHartog => {
             let zeta = den_hartog_zeta(mu);
@@ -250,6 +289,12 @@ pub fn design_damper(
         }
     };
     let stiffness = mass * omega_d * omega_d;
+    let rayleigh = RayleighOnDamper {
+        across_spring: asm.beta * stiffness,
+        to_ground: asm.alpha * mass,
+        zeta: asm.alpha / (2.0 * omega_d) + asm.beta * omega_d / 2.0,
+    };
+    let damping = (optimal_damping - rayleigh.across_spring).max(0.0);
     // The damper must fit the model format, or `add_damper` would write an invalid file.
     let limits = [
         ("mass", mass, "kg", MIN_MASS),
@@ -275,6 +320,8 @@ pub fn design_damper(
         mass,
         stiffness,
         damping,
+        optimal_damping,
+        rayleigh,
         tuned_frequency_hz: omega_d / TAU,
         zeta,
     })

@@ -1,5 +1,5 @@
 //! The physics: assembly of M, K and C, modes, energy per mode, harmonic and periodic
-//! response, and damper design. Depends on the checked [`crate::model::Model`] and nalgebra
+//! response, damper design and what a damper does, and the run-up in time. Depends on the checked [`crate::model::Model`] and nalgebra
 //! only.
 //!
 //! Typical use:
@@ -12,22 +12,28 @@
 
 pub mod assemble;
 pub mod damper;
+pub mod effect;
 pub mod energy;
 pub mod error;
 pub mod harmonic;
 pub mod hqr;
 pub mod modes;
 pub mod periodic;
+pub mod runup;
 pub mod statespace;
 pub mod sweep;
 
 pub use assemble::{Assembly, Dof, DofMap, Excitation};
-pub use damper::{DamperDesign, DamperRequest, Target, Tuning, add_damper, design_damper};
+pub use damper::{
+    DamperDesign, DamperRequest, RayleighOnDamper, Target, Tuning, add_damper, design_damper,
+};
+pub use effect::{Band, Comparison, Edge, Effect, mistune};
 pub use energy::{Energy, ModeEnergy, Sensitivity, SpringEnergy, Uncoupled, uncoupled};
 pub use error::SolveError;
 pub use harmonic::{Harmonic, Method, Quantity, Response, Solution};
 pub use modes::{ModeDamping, Modes};
 pub use periodic::{PeriodicResponse, periodic_response};
+pub use runup::{OutputHistory, RunUp, RunUpPlan, RunUpRequest, RunUpResult, run_up};
 pub use statespace::{DampedPoles, Pole};
 pub use sweep::{base_grid, sweep_frequencies};
 
