@@ -1,12 +1,14 @@
-//! The `damperlab` command line: `check`, `modes`, `energy`, `frf`, `periodic`, `matrices` and
-//! `design-damper` on model files, with human-readable tables or `--json` (documented in
+//! The `damperlab` command line: `check`, `modes`, `energy`, `frf`, `periodic`, `matrices`,
+//! `design-damper` and `runup` on model files, with human-readable tables or `--json` (documented in
 //! `docs/cli.md`).
 //!
 //! Exit codes: 0 success, 1 invalid model, 2 usage error (including an unreadable file),
 //! 3 an analysis that cannot be done. Messages go to stderr, results to stdout.
 
+mod designer;
 mod energy;
 mod output;
+mod runup;
 
 use std::io::Write;
 use std::path::PathBuf;
@@ -17,8 +19,8 @@ use serde_json::{Value, json};
 use crate::model::check::{MAX_COORDINATE, MAX_FREQUENCY_HZ};
 use crate::model::{Axis, InertiaSource, Model, ModelFile, Probe};
 use crate::solver::{
-    self, Analysis, DamperRequest, Method, Quantity, SolveError, Target, Tuning, add_damper,
-    design_damper, periodic_response,
+    self, Analysis, DamperRequest, Method, Quantity, SolveError, Target, Tuning, design_damper,
+    periodic_response,
 };
 use output::{JsonMap, Table, complex_json, fmt_num};
 
@@ -60,6 +62,8 @@ enum Command {
     /// Size a dynamic damper for a mode or an excitation frequency.
     #[command(name = "design-damper")]
     DesignDamper(DamperArgs),
+    /// Integrate a run-up of the machine's speed in time, with each output's envelope.
+    Runup(runup::RunupArgs),
     /// Print the generated benchmark model: a planar chain of N bodies (JSON).
     #[command(name = "example-chain")]
     ExampleChain(ChainArgs),
@@ -151,6 +155,10 @@ struct DamperArgs {
     /// Write the model with the damper added to this file.
     #[arg(long, value_name = "OUT.json")]
     write: Option<PathBuf>,
+    /// The output whose reduction and band are reported, `BODY@X,Y:AXIS` (or `BODY:AXIS`).
+    /// Default: the host at the mounting point, along the global axis nearest the direction.
+    #[arg(long = "output", value_name = "BODY@X,Y:AXIS")]
+    output: Option<String>,
 }
 
 /// A failure: the message for stderr and the exit code.
@@ -221,6 +229,7 @@ where
         Command::Periodic(a) => periodic(a),
         Command::Matrices(a) => matrices(a),
         Command::DesignDamper(a) => damper(a),
+        Command::Runup(a) => runup::runup(a),
         Command::ExampleChain(a) => {
             if (1..=crate::model::check::MAX_BODIES).contains(&a.bodies) {
                 Ok(crate::catalog::generated_chain(a.bodies, a.dashpots).to_json())
@@ -844,8 +853,8 @@ fn damper(args: &DamperArgs) -> Result<String, Failure> {
         target,
         mass_ratio: args.mass_ratio,
     };
-    // The design needs the undamped modes only.
-    let analysis = Analysis::for_response(&model)?;
+    // The design needs the undamped modes only; the band's grid also visits the damped poles.
+    let mut analysis = Analysis::for_response(&model)?;
     let design = design_damper(
         &model,
         &analysis.assembly,
@@ -853,18 +862,25 @@ fn damper(args: &DamperArgs) -> Result<String, Failure> {
         &request,
         tuning,
     )?;
+    if let Err(e) = analysis.complete() {
+        eprintln!(
+            "damperlab: warning: {e}; the band's grid visits the undamped natural frequencies only"
+        );
+    }
+    let (new_file, effect) = designer::effect(
+        &file,
+        &model,
+        &analysis,
+        &request,
+        &design,
+        args.output.as_deref(),
+    )?;
     if let Some(path) = &args.write {
-        let (new_file, _) = add_damper(&file, &model, &request, &design);
-        // The result must itself be a valid model; anything else is a bug worth reporting.
-        Model::check(&new_file).map_err(|e| Failure {
-            code: EXIT_ANALYSIS,
-            message: format!("the damped model is invalid: {e}"),
-        })?;
         std::fs::write(path, new_file.to_json())
             .map_err(|e| Failure::usage(format!("cannot write {}: {e}", path.display())))?;
     }
     if args.file.json {
-        return Ok(to_json(&json!({
+        let mut doc = json!({
             "tuning": design.tuning.name(),
             "mode": design.mode,
             "mode_frequency_hz": design.mode_frequency_hz,
@@ -879,7 +895,12 @@ fn damper(args: &DamperArgs) -> Result<String, Failure> {
             "tuned_frequency_hz": design.tuned_frequency_hz,
             "zeta": design.zeta,
             "written": args.write.as_ref().map(|p| p.display().to_string()),
-        })));
+        });
+        let map = doc.as_object_mut().expect("an object");
+        for (key, value) in designer::json_keys(&design, &effect) {
+            map.insert(key.to_owned(), value);
+        }
+        return Ok(to_json(&doc));
     }
     let mut text = format!(
         "dynamic damper on \"{}\" at ({}, {}) along {}°, tuning: {}\n",
@@ -948,7 +969,9 @@ fn damper(args: &DamperArgs) -> Result<String, Failure> {
         fmt_num(design.damping),
         "N·s/m".into(),
     ]);
+    let notes = designer::text(&design, &effect, &mut t);
     text += &t.render();
+    text += &notes;
     if design.repeated_modes.len() > 1 {
         text += &format!(
             "note: the target frequency is (nearly) repeated: modes {} lie within {} % of each other, so their shapes are one eigenspace and M_eff = 1/Σ(nᵀTφ)² sums over all of them\n",
