@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
 # Runs the criterion benchmarks and prints the median of each (this machine is shared and
-# noisy: medians, not means). Usage: scripts/bench.sh [criterion filter]
+# noisy: medians, not means). Usage: scripts/bench.sh [criterion filter], e.g. designer
 set -euo pipefail
 cd "$(dirname "$0")/.."
-cargo bench --locked --bench analysis -- "$@" >/dev/null
+cargo bench --locked --bench analysis --bench designer -- "$@" >/dev/null
 python3 - <<'PY'
 import json, pathlib
 root = pathlib.Path("target/criterion")

@@ -17,7 +17,8 @@
 //!   `s(f) = (2|after| − |before|) / (2|after| + |before|)`, a bounded (−1 to 1), continuous
 //!   function with the sign of `|after| − ½|before|`, found by Brent's method to
 //!   [`EDGE_TOLERANCE`] of the frequency, once a sign change is bracketed by stepping outward
-//!   from f_t (see [`Effect::band_within`] for the grid).
+//!   from f_t (see [`Effect::band_within`] for the grid; its points are evaluated in batches
+//!   by [`Harmonic::sweep`], which costs a few solves per batch rather than one per point).
 //!
 //! **At an undamped pole** of either model (an undamped mode excited exactly at its natural
 //! frequency) that model's response is unbounded, and the solver reports it as such (`None`),
@@ -28,34 +29,57 @@
 //! or infinity leaves this module, and the band's edges near a pole are still found: `s` tends
 //! to ±1 continuously there.
 
+use nalgebra::DMatrix;
+
 use super::Analysis;
 use super::assemble::Excitation;
 use super::damper::DamperDesign;
 use super::error::SolveError;
-use super::harmonic::{Harmonic, Method};
+use super::harmonic::{Harmonic, Method, Quantity};
 use super::modes::Modes;
 use crate::model::check::MAX_VALUE;
 use crate::model::{Model, Probe};
 
 /// The band's edges are found to this fraction of their frequency.
 pub const EDGE_TOLERANCE: f64 = 1e-10;
-/// Largest relative step of the grid that brackets the band's edges: 0.2 % of the frequency,
-/// a tenth of the half-power width of a mode damped at ζ = 1 %.
-pub const MAX_STEP: f64 = 2e-3;
+/// Largest relative step of the grid that brackets the band's edges: 0.5 % of the frequency,
+/// a quarter of the half-power width `2ζ` of a mode damped at ζ = 1 % (the peaks of lighter
+/// modes are visited through their own points, see [`Effect::band_within`]).
+pub const MAX_STEP: f64 = 5e-3;
 /// Smallest relative step, for lightly damped or undamped models.
 pub const MIN_STEP: f64 = 2.5e-4;
 /// The mistuning factors on k_d that [`mistune`] accepts (the page's slider spans 0.8 to 1.2).
 pub const MISTUNING_RANGE: (f64, f64) = (0.25, 4.0);
+
+/// Grid points evaluated together by one [`Harmonic::sweep`], whose cost is a few solves'
+/// (its modal forces) plus a little per frequency.
+const BATCH: usize = 32;
 
 /// The output's response in one model, ready for single-frequency solves.
 struct OutputSolver<'a> {
     harmonic: Harmonic<'a>,
     excitation: Excitation,
     row: Vec<(usize, f64)>,
+    /// The same row as a 1 × n matrix, for sweeps.
+    rows: DMatrix<f64>,
     modes: &'a Modes,
 }
 
 impl OutputSolver<'_> {
+    /// `|c·X|` at each frequency (Hz), `None` at an undamped resonance: one sweep.
+    fn amplitudes(&self, frequencies_hz: &[f64]) -> Vec<Option<f64>> {
+        let response = self.harmonic.sweep(
+            &self.excitation,
+            &self.rows,
+            frequencies_hz,
+            Quantity::Displacement,
+        );
+        response.values[0]
+            .iter()
+            .map(|v| v.map(|y| y.norm()).filter(|a| a.is_finite()))
+            .collect()
+    }
+
     /// `|c·X|` at `frequency_hz`, or `None` at an undamped resonance.
     fn amplitude(&self, frequency_hz: f64) -> Option<f64> {
         let omega = frequency_hz * std::f64::consts::TAU;
@@ -151,7 +175,9 @@ impl Edge {
 pub struct Band {
     pub low: Edge,
     pub high: Edge,
-    /// Single-frequency evaluations (each a solve of both models) the search used.
+    /// Frequencies evaluated (each a solve of both models) by the search: the grid's points,
+    /// evaluated in batches of 32 by one sweep of each model (a point or two may lie beyond
+    /// the edge), and Brent's.
     pub evaluations: usize,
 }
 
@@ -169,7 +195,7 @@ impl Band {
     }
 }
 
-/// A resonance of either model, for the bracketing grid: frequency (Hz) and damping ratio.
+/// A resonance of the damped model, for the bracketing grid: frequency (Hz) and damping ratio.
 #[derive(Clone, Copy, Debug)]
 struct Resonance {
     hz: f64,
@@ -182,6 +208,7 @@ pub struct Effect<'a> {
     after: OutputSolver<'a>,
     /// Rayleigh α and β of each model, for the grid's step.
     rayleigh: [(f64, f64); 2],
+    /// The damped model's resonances.
     resonances: Vec<Resonance>,
     sweep_hz: (f64, f64),
 }
@@ -215,27 +242,28 @@ impl<'a> Effect<'a> {
             harmonic: Harmonic::new(&analysis.assembly, &analysis.modes, Method::Auto),
             excitation: analysis.assembly.harmonic_forces(model),
             row: analysis.assembly.dofs.probe_row(&model.bodies, probe),
+            rows: analysis
+                .assembly
+                .probe_matrix(model, std::slice::from_ref(probe)),
             modes: &analysis.modes,
         };
-        let mut resonances = Vec::new();
-        for (_, analysis) in [before, after] {
-            let modes = &analysis.modes;
-            for i in 0..modes.len() {
-                if modes.rigid[i] || analysis.poles.as_ref().is_some_and(|p| p.is_coupled(i)) {
-                    continue;
-                }
-                let zeta = (modes.modal_damping[i] / (2.0 * modes.omega[i])).max(0.0);
-                resonances.push(Resonance {
-                    hz: modes.frequency_hz(i),
-                    zeta,
-                });
-            }
-            if let Some(poles) = &analysis.poles {
-                resonances.extend(poles.oscillating.iter().map(|p| Resonance {
-                    hz: p.frequency_hz(),
-                    zeta: p.zeta,
-                }));
-            }
+        // Only the damped model's peaks can take the response out of the band between two
+        // points of the grid; the baseline's peaks take it further in.
+        let (analysis, modes) = (after.1, &after.1.modes);
+        let mut resonances: Vec<Resonance> = (0..modes.len())
+            .filter(|&i| {
+                !modes.rigid[i] && !analysis.poles.as_ref().is_some_and(|p| p.is_coupled(i))
+            })
+            .map(|i| Resonance {
+                hz: modes.frequency_hz(i),
+                zeta: (modes.modal_damping[i] / (2.0 * modes.omega[i])).max(0.0),
+            })
+            .collect();
+        if let Some(poles) = &analysis.poles {
+            resonances.extend(poles.oscillating.iter().map(|p| Resonance {
+                hz: p.frequency_hz(),
+                zeta: p.zeta,
+            }));
         }
         resonances.retain(|r| r.hz.is_finite() && r.hz > 0.0);
         Ok(Effect {
@@ -273,10 +301,12 @@ impl<'a> Effect<'a> {
     /// The bracketing grid steps outward from the target by a relative step of half the
     /// Rayleigh damping ratio a mode there would have (`α/(2ω) + βω/2`, the smaller of the two
     /// models'), between [`MIN_STEP`] and [`MAX_STEP`], so that a peak or dip of that damping
-    /// is resolved; it also visits every resonance of both models (undamped modes, and the
-    /// damped poles when the analyses have them), exactly on the pole and at `f (1 ± kζ)`,
-    /// k = ¼ … 2, where the peak is narrower than the step. A feature narrower than the grid
-    /// (an antiresonance of an undamped baseline) can still hide a crossing nearer the target.
+    /// is resolved; it also visits every resonance of the damped model (undamped modes, and
+    /// the damped poles when its analysis has them), exactly on the pole and, where the peak is
+    /// narrower than the step, at `f (1 ± ζ/2)` and `f (1 ± ζ)`: only the damped model's peaks
+    /// can take the response out of the band between two points (the baseline's peaks take it
+    /// further in). A feature narrower than the grid (an antiresonance of an undamped
+    /// baseline) can still hide a crossing nearer the target.
     pub fn band_within(
         &self,
         target_hz: f64,
@@ -307,16 +337,32 @@ impl<'a> Effect<'a> {
         let mut edge = |upward: bool| -> Edge {
             let end = if upward { high_hz } else { low_hz };
             let (mut f, mut value) = (target_hz, inside);
+            let mut batch = Vec::with_capacity(BATCH);
             while f != end {
-                let next = self.next_point(f, upward, end, target_hz, &marks);
-                evaluations += 1;
-                let next_value = s(next);
-                if next_value > 0.0 {
-                    let (root, used) = brent(&s, (f, value), (next, next_value));
-                    evaluations += used;
-                    return Edge::Crossing(root);
+                // The grid's next points, evaluated together.
+                batch.clear();
+                let mut g = f;
+                while batch.len() < BATCH && g != end {
+                    g = self.next_point(g, upward, end, target_hz, &marks);
+                    batch.push(g);
                 }
-                (f, value) = (next, next_value);
+                evaluations += batch.len();
+                let before = self.before.amplitudes(&batch);
+                let after = self.after.amplitudes(&batch);
+                for (k, &next) in batch.iter().enumerate() {
+                    let next_value = Comparison {
+                        frequency_hz: next,
+                        before: before[k],
+                        after: after[k],
+                    }
+                    .contrast();
+                    if next_value > 0.0 {
+                        let (root, used) = brent(&s, (f, value), (next, next_value));
+                        evaluations += used;
+                        return Edge::Crossing(root);
+                    }
+                    (f, value) = (next, next_value);
+                }
             }
             Edge::RangeEnd(end)
         };
@@ -329,13 +375,13 @@ impl<'a> Effect<'a> {
         }))
     }
 
-    /// The frequencies the bracketing grid must visit: each resonance, and around each one
-    /// whose peak is narrower than the largest step, `f (1 ± kζ)`; ascending.
+    /// The frequencies the bracketing grid must visit: each resonance of the damped model, and
+    /// around each one whose peak is narrower than the largest step, `f (1 ± kζ)`; ascending.
     fn marks(&self) -> Vec<f64> {
         let mut marks = Vec::new();
         for r in &self.resonances {
             marks.push(r.hz);
-            for k in [0.25, 0.5, 1.0, 2.0] {
+            for k in [0.5, 1.0] {
                 let d = k * r.zeta;
                 if d > 0.0 && d < MAX_STEP {
                     marks.push(r.hz * (1.0 - d));

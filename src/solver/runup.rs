@@ -18,7 +18,8 @@
 //! change of `½ẋᵀMẋ + ½xᵀKx` is exactly the work of the step's mean load less the dissipation
 //! of its mean velocity). Each step solves `S a_{n+1} = f_{n+1} − C ṽ − K x̃` with
 //! `S = M + (Δt/2) C + (Δt²/4) K` (factored once by Cholesky, symmetrically scaled to a unit
-//! diagonal), `x̃ = x_n + Δt v_n + (Δt²/4) a_n`, `ṽ = v_n + (Δt/2) a_n`.
+//! diagonal), `x̃ = x_n + Δt v_n + (Δt²/4) a_n`, `ṽ = v_n + (Δt/2) a_n`; the damping force is
+//! `C ṽ = α M ṽ + β K ṽ + C_d ṽ`, so one product with K serves both.
 //!
 //! **Time step**: forced at a fixed speed, the method's steady state is exactly the true one
 //! at the speed `(2/Δt) tan(ωΔt/2)`, a relative error of `(ωΔt)²/12`; a free vibration's
@@ -30,7 +31,7 @@
 //! any step, their own (small) free vibration at a lengthened period.
 //!
 //! **Limits**: a run of more than [`MAX_STEPS`] steps, or of more than [`MAX_WORK`] operations
-//! (about `4n²` per step on n DOFs, `n³/3` to factor S), is refused with the figures, so a
+//! (about `3n²` per step on n DOFs, `4n²` with dashpots, and `n³/3` to factor S), is refused with the figures, so a
 //! request cannot hang the page; [`RunUp::advance`] lets the page integrate a few thousand
 //! steps per animation frame.
 //!
@@ -196,7 +197,13 @@ pub fn plan(
         ));
     }
     let nf = n as f64;
-    let work = steps * 4.0 * nf * nf + nf * nf * nf / 3.0;
+    // Per step: the products with K (and C_d) and the two triangular solves.
+    let products = if analysis.assembly.is_proportional() {
+        3.0
+    } else {
+        4.0
+    };
+    let work = steps * products * nf * nf + nf * nf * nf / 3.0;
     if work > MAX_WORK {
         return bad(format!(
             "the run-up would need about {work:.2e} operations ({steps:.0} time steps on {n} degrees of freedom), more than the {MAX_WORK:e} allowed: shorten the run-up, lower its top speed, or simplify the model"
@@ -226,7 +233,10 @@ pub struct RunUp {
     quantity: Quantity,
     mass: DVector<f64>,
     stiffness: DMatrix<f64>,
-    damping: DMatrix<f64>,
+    /// The dashpots' part of C, when there are dashpots.
+    dashpots: Option<DMatrix<f64>>,
+    alpha: f64,
+    beta: f64,
     /// Cholesky factor of `D S D`, `D = diag(scale)`.
     factor: Cholesky<f64, Dyn>,
     scale: DVector<f64>,
@@ -248,6 +258,8 @@ pub struct RunUp {
     // Scratch.
     x_pred: DVector<f64>,
     v_pred: DVector<f64>,
+    /// `x̃ + β ṽ`.
+    spring_arg: DVector<f64>,
     rhs: DVector<f64>,
     /// The largest |y| of each output since the last sample.
     block_max: Vec<f64>,
@@ -299,7 +311,9 @@ impl RunUp {
             quantity: request.quantity,
             mass: asm.mass.clone(),
             stiffness: asm.stiffness.clone(),
-            damping: asm.damping.clone(),
+            dashpots: (!asm.is_proportional()).then(|| asm.dashpots.clone()),
+            alpha: asm.alpha,
+            beta: asm.beta,
             factor,
             scale,
             force_re: excitation.constant.map(|c| c.re),
@@ -318,6 +332,7 @@ impl RunUp {
             load: DVector::zeros(n),
             x_pred: DVector::zeros(n),
             v_pred: DVector::zeros(n),
+            spring_arg: DVector::zeros(n),
             rhs: DVector::zeros(n),
             block_max: vec![0.0; outputs],
             time_s: Vec::with_capacity(plan.samples),
@@ -408,15 +423,23 @@ impl RunUp {
             self.step += 1;
             let t = self.step as f64 * dt;
             self.load_at(t);
-            // Predictors, then S a = f − C ṽ − K x̃.
+            // Predictors, then S a = f − C ṽ − K x̃, with
+            // C ṽ + K x̃ = K (x̃ + β ṽ) + α M ṽ + C_d ṽ: one product with K, one with C_d if any.
+            self.v_pred.copy_from(&self.v);
+            self.v_pred.axpy(h2, &self.a, 1.0);
             self.x_pred.copy_from(&self.x);
             self.x_pred.axpy(dt, &self.v, 1.0);
             self.x_pred.axpy(h4, &self.a, 1.0);
-            self.v_pred.copy_from(&self.v);
-            self.v_pred.axpy(h2, &self.a, 1.0);
+            self.spring_arg.copy_from(&self.x_pred);
+            self.spring_arg.axpy(self.beta, &self.v_pred, 1.0);
             self.rhs.copy_from(&self.load);
-            self.rhs.gemv(-1.0, &self.damping, &self.v_pred, 1.0);
-            self.rhs.gemv(-1.0, &self.stiffness, &self.x_pred, 1.0);
+            self.rhs.gemv(-1.0, &self.stiffness, &self.spring_arg, 1.0);
+            for i in 0..self.rhs.len() {
+                self.rhs[i] -= self.alpha * self.mass[i] * self.v_pred[i];
+            }
+            if let Some(c_d) = &self.dashpots {
+                self.rhs.gemv(-1.0, c_d, &self.v_pred, 1.0);
+            }
             self.rhs.component_mul_assign(&self.scale);
             self.factor.solve_mut(&mut self.rhs);
             self.rhs.component_mul_assign(&self.scale);
