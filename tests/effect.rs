@@ -143,6 +143,78 @@ fn band_of_the_undamped_absorber_against_its_closed_form() {
     assert_eq!(half.high, Edge::RangeEnd(3.25));
 }
 
+/// The two-DOF absorber with its masses scaled by `sm` and its springs by `sk`, and the main
+/// mass alone: the same system in `f/f_t`, its frequencies times `sqrt(sk/sm)`.
+fn scaled_absorber(sm: f64, sk: f64, with_absorber: bool) -> Model {
+    let f_top = 6.0 * (sk / sm).sqrt();
+    let absorber = if with_absorber {
+        format!(
+            r#", {{"id": "absorber", "mass": {:e}, "position": [0, 0.16], "guide": ["y"]}}"#,
+            0.5 * sm
+        )
+    } else {
+        String::new()
+    };
+    let absorber_spring = if with_absorber {
+        format!(
+            r#", {{"id": "ks", "kind": "coil", "from": "main", "to": "absorber", "from_at": [0, 0.06], "to_at": [0, 0.13], "k": {:e}}}"#,
+            200.0 * sk
+        )
+    } else {
+        String::new()
+    };
+    common::model(&format!(
+        r#"{{"format": "damperlab-model", "version": 1,
+            "bodies": [{{"id": "main", "mass": {:e}, "position": [0, 0], "guide": ["y"]}}{absorber}],
+            "springs": [{{"id": "k", "kind": "coil", "from": "ground", "to": "main", "from_at": [0, -0.2], "to_at": [0, -0.06], "k": {:e}}}{absorber_spring}],
+            "loads": [{{"id": "f", "kind": "force", "body": "main", "fy": {:e}}}],
+            "analysis": {{"f_min_hz": {:e}, "f_max_hz": {:e}, "points": 200}}}}"#,
+        10.0 * sm,
+        4000.0 * sk,
+        10.0 * sk,
+        f_top / 60.0,
+        f_top
+    ))
+}
+
+/// Across the accepted range (masses from 5e-9 to 1e9 kg, springs from 2e-6 to 4e11 N/m,
+/// frequencies from 3 Hz to 32 kHz) the absorber's band, relative to its target, is the same:
+/// the grid's steps and the root's tolerance are relative to the frequency, and the
+/// comparison is a ratio.
+#[wasm_bindgen_test(unsupported = test)]
+fn band_of_the_absorber_across_the_accepted_range() {
+    // The roots of 3u² + μu − μ = 0 with u = 1 − (f/f_t)², μ = 0.05 (as above).
+    let mu = 0.05f64;
+    let root = |sign: f64| {
+        let u = (-mu + sign * (mu * mu + 12.0 * mu).sqrt()) / 6.0;
+        (1.0 - u).sqrt()
+    };
+    let (low, high) = (root(1.0), root(-1.0));
+    for (sm, sk) in [
+        (1e-8, 1e-8),
+        (1e-4, 1e4),
+        (1e2, 1e6),
+        (1e8, 1e8),
+        (1e-8, 1e1),
+    ] {
+        let (after, before) = (
+            scaled_absorber(sm, sk, true),
+            scaled_absorber(sm, sk, false),
+        );
+        let (a, b) = (analysed(&after), analysed(&before));
+        let target = (400.0 * sk / sm).sqrt() / TAU;
+        let output = probe(&after, "main", [0.0, 0.0], damperlab::model::Axis::Y);
+        let effect = Effect::new((&before, &b), (&after, &a), &output).unwrap();
+        let band = effect.band(target).unwrap().unwrap();
+        let (Edge::Crossing(l), Edge::Crossing(h)) = (band.low, band.high) else {
+            panic!("masses ×{sm}, springs ×{sk}: {band:?}")
+        };
+        assert!((l / target / low - 1.0).abs() < 1e-9, "×{sm}, ×{sk}: {l}");
+        assert!((h / target / high - 1.0).abs() < 1e-9, "×{sm}, ×{sk}: {h}");
+        assert_eq!(effect.at(target).reduction(), Some(1.0));
+    }
+}
+
 /// The paper's rule on the paper's block (vertical mode, 5 %, at the top centre along y): the
 /// block's vertical response at the target, driven by its unbalanced motors, falls by at least
 /// 95 % (the model's Rayleigh damping on the damper keeps it from standing quite still). The

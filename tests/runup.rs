@@ -32,55 +32,127 @@ fn warped(omega: f64, dt: f64) -> f64 {
     2.0 / dt * (omega * dt / 2.0).tan()
 }
 
-/// The SDOF model (m = 10 kg, k = 4000 N/m, c = α m = 8 N·s/m, F = 10 N vertical) run at a
-/// fixed speed for 30 s: once the transient has decayed (as e^{−αt/2}, to 1.4e-5 after 28 s)
-/// the response is `Re(X e^{iωt})`, `X = F/(k − mω² + iωc)`, at the speed the method warps ω
-/// to — to 1e-4 of |X| — and differs from the true speed's closed form by no more than the
-/// warping changes X. The warp is `(ωΔt)²/12`, below 3.3e-4 of ω at 100 steps per period: a
-/// shift of the whole curve by 0.033 % in speed (its peak keeps its height), which exactly at
-/// the resonance (ζ = 2 %) changes |X| by about `3.3e-4/ζ` = 1.6 %. The envelope then equals
-/// the steady-state amplitude |X|.
+/// An SDOF model: mass m (kg) guided vertically on a spring k (N/m), mass-proportional
+/// damping α for ζ = 2 % (`α = 2ζω_n`), force F vertical.
+fn sdof(m: f64, k: f64, f: f64) -> Model {
+    let alpha = 0.04 * (k / m).sqrt();
+    common::model(&format!(
+        r#"{{"format": "damperlab-model", "version": 1,
+            "bodies": [{{"id": "mass", "mass": {m:e}, "position": [0, 0], "guide": ["y"]}}],
+            "springs": [{{"id": "k", "kind": "coil", "from": "ground", "to": "mass", "from_at": [0, -0.2], "to_at": [0, 0], "k": {k:e}}}],
+            "rayleigh": {{"alpha": {alpha:e}}},
+            "loads": [{{"id": "f", "kind": "force", "body": "mass", "fy": {f:e}}}],
+            "analysis": {{"outputs": [{{"body": "mass", "axis": "y"}}]}}}}"#
+    ))
+}
+
+/// The SDOF model at a fixed speed, from rest: once the transient has decayed (as
+/// `e^{−ζω_n t}`, to 1.7e-5 after `11/(ζω_n)`; 28 s for the built-in model: m = 10 kg,
+/// k = 4000 N/m, c = α m = 8 N·s/m, F = 10 N) the response is `Re(X e^{iωt})`,
+/// `X = F/(k − mω² + iωc)`, at the speed the method warps ω to — to 1e-4 of |X| — and differs
+/// from the true speed's closed form by no more than the warping changes X. The warp is
+/// `(ωΔt)²/12`, below 3.3e-4 of ω at 100 steps per period: a shift of the whole curve by
+/// 0.033 % in speed (its peak keeps its height), which exactly at the resonance (ζ = 2 %)
+/// changes |X| by about `3.3e-4/ζ` = 1.6 %. The envelope then equals the steady-state
+/// amplitude |X|. Below, above and at the resonance, and across the accepted range: a 1 mg
+/// mass on 4e-4 N/m, a gram on 1e9 N/m (159 kHz), 2.5e9 kg on 1e12 N/m.
 #[wasm_bindgen_test(unsupported = test)]
 fn sdof_at_a_fixed_speed_reaches_the_closed_form_steady_state() {
-    let (_, model, a) = common::builtin("sdof");
-    let (m, k, c, f): (f64, f64, f64, f64) = (10.0, 4000.0, 8.0, 10.0);
-    let zeta = c / (2.0 * (k * m).sqrt());
-    let x_of = |w: f64| C64::new(f, 0.0) / C64::new(k - m * w * w, w * c);
-    for speed in [2.0, 20.0 / TAU, 5.0] {
-        let r = run_up(&model, &a, &request(&model, speed, speed, 30.0)).unwrap();
-        let dt = r.plan.step_s;
-        assert_eq!(r.plan.sample_every, 1);
-        let w = speed * TAU;
-        let (exact, discrete) = (x_of(w), x_of(warped(w, dt)));
-        let shift = warped(w, dt) / w - 1.0;
-        assert!(shift > 0.0 && shift < 3.3e-4, "{speed} Hz: {shift}");
-        let warp = (discrete - exact).norm() / exact.norm();
-        assert!(warp < 1.1 * shift / zeta, "{speed} Hz: {warp}");
-        let y = &r.outputs[0].response;
-        let mut checked = 0;
-        for (i, &t) in r.time_s.iter().enumerate() {
-            if t < 28.0 {
-                continue;
-            }
-            let e = C64::from_polar(1.0, w * t);
-            let (d, x) = ((discrete * e).re, (exact * e).re);
-            assert!(
-                (y[i] - d).abs() <= 1e-4 * discrete.norm(),
-                "{speed} Hz, t = {t}: {} vs {d}",
-                y[i]
+    let (_, builtin, _) = common::builtin("sdof");
+    for (m, k, f) in [
+        (10.0, 4000.0, 10.0),
+        (1e-6, 4e-4, 1e-6),
+        (1e-3, 1e9, 1e6),
+        (2.5e9, 1e12, 1e9),
+    ] {
+        let model = sdof(m, k, f);
+        if m == 10.0 {
+            // The built-in model is this one.
+            assert_eq!(
+                (model.alpha, model.bodies[0].mass),
+                (builtin.alpha, builtin.bodies[0].mass)
             );
-            assert!((y[i] - x).abs() <= (warp + 1e-4) * exact.norm());
-            checked += 1;
         }
-        assert!(checked > 100);
-        // Within a revolution of the end the envelope is the amplitude, to the sampling of
-        // the peak (at least 100 steps per period: 1 − cos(π/100) < 5e-4).
-        let last = *r.outputs[0].envelope.last().unwrap();
-        assert!(
-            (last / discrete.norm() - 1.0).abs() < 1e-3,
-            "{last} vs {}",
-            discrete.norm()
-        );
+        let a = Analysis::new(&model).unwrap();
+        let omega_n = (k / m).sqrt();
+        let zeta = 0.02;
+        let c = 2.0 * zeta * omega_n * m;
+        let x_of = |w: f64| C64::new(f, 0.0) / C64::new(k - m * w * w, w * c);
+        let settled = 11.0 / (zeta * omega_n);
+        for ratio in [0.6, 1.0, 1.6] {
+            let speed = ratio * omega_n / TAU;
+            let r = run_up(&model, &a, &request(&model, speed, speed, 1.08 * settled)).unwrap();
+            let dt = r.plan.step_s;
+            assert_eq!(r.plan.sample_every, 1);
+            let w = speed * TAU;
+            let (exact, discrete) = (x_of(w), x_of(warped(w, dt)));
+            let shift = warped(w, dt) / w - 1.0;
+            assert!(shift > 0.0 && shift < 3.3e-4, "{speed} Hz: {shift}");
+            let warp = (discrete - exact).norm() / exact.norm();
+            assert!(warp < 1.1 * shift / zeta, "{speed} Hz: {warp}");
+            let y = &r.outputs[0].response;
+            let mut checked = 0;
+            for (i, &t) in r.time_s.iter().enumerate() {
+                if t < settled {
+                    continue;
+                }
+                let e = C64::from_polar(1.0, w * t);
+                let (d, x) = ((discrete * e).re, (exact * e).re);
+                assert!(
+                    (y[i] - d).abs() <= 1e-4 * discrete.norm(),
+                    "m {m}, k {k}, {speed} Hz, t = {t}: {} vs {d}",
+                    y[i]
+                );
+                assert!((y[i] - x).abs() <= (warp + 1e-4) * exact.norm());
+                checked += 1;
+            }
+            assert!(checked > 100);
+            // Within a revolution of the end the envelope is the amplitude, to the sampling of
+            // the peak (at least 100 steps per period: 1 − cos(π/100) < 5e-4).
+            let last = *r.outputs[0].envelope.last().unwrap();
+            assert!(
+                (last / discrete.norm() - 1.0).abs() < 1e-3,
+                "{last} vs {}",
+                discrete.norm()
+            );
+        }
+    }
+}
+
+/// A 1 g sensor on a 1e12 N/m joint to the SDOF's mass: its own mode (5 MHz) lies far above
+/// the cut-off, so the step does not resolve it; the method keeps it bounded and the sensor
+/// follows the mass quasi-statically, as the harmonic solver says: to 1e-4 of the amplitude.
+#[wasm_bindgen_test(unsupported = test)]
+fn a_stiff_joint_above_the_cut_off_stays_quasi_static() {
+    let model = common::model(
+        r#"{"format": "damperlab-model", "version": 1,
+            "bodies": [{"id": "mass", "mass": 10, "position": [0, 0], "guide": ["y"]},
+                       {"id": "sensor", "mass": 1e-3, "position": [0, 0.1], "guide": ["y"]}],
+            "springs": [{"id": "k", "kind": "coil", "from": "ground", "to": "mass", "from_at": [0, -0.2], "to_at": [0, 0], "k": 4000},
+                        {"id": "joint", "kind": "coil", "from": "mass", "to": "sensor", "from_at": [0, 0], "to_at": [0, 0.1], "k": 1e12}],
+            "rayleigh": {"alpha": 0.8},
+            "loads": [{"id": "f", "kind": "force", "body": "mass", "fy": 10}],
+            "analysis": {"outputs": [{"body": "mass", "axis": "y"}, {"body": "sensor", "axis": "y"}]}}"#,
+    );
+    let a = Analysis::new(&model).unwrap();
+    let speed = 2.5;
+    let r = run_up(&model, &a, &request(&model, speed, speed, 30.0)).unwrap();
+    assert!(r.plan.resolved_hz < 4.0, "{:?}", r.plan);
+    let w = speed * TAU;
+    let load = a.assembly.harmonic_forces(&model).at(w);
+    let x = Harmonic::new(&a.assembly, &a.modes, Method::Auto)
+        .solve(warped(w, r.plan.step_s), &load)
+        .x;
+    let scale = x[0].norm();
+    for (i, &t) in r.time_s.iter().enumerate().filter(|(_, t)| **t > 28.0) {
+        for o in 0..2 {
+            let expected = (x[o] * C64::from_polar(1.0, w * t)).re;
+            let got = r.outputs[o].response[i];
+            assert!(
+                (got - expected).abs() <= 1e-4 * scale,
+                "output {o}, t = {t}: {got} vs {expected}"
+            );
+        }
     }
 }
 
