@@ -598,4 +598,20 @@ fn a_band_down_to_zero_hertz_ends() {
         "{band:?}"
     );
     assert!(band.evaluations < 30_000, "{}", band.evaluations);
+    // A target 200 decades below the range's top, with the band holding all the way: the
+    // search gives up with its limit rather than stepping for ever.
+    let e = effect
+        .band_within(1e-200, (0.0, 8.0))
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("after 50000 frequencies, the most the search evaluates"),
+        "{e}"
+    );
+    // Among the smallest doubles the steps barely progress: the search ends all the same.
+    let e = effect
+        .band_within(1e-320, (0.0, 1e-300))
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("the band around 1e-320 Hz still holds"), "{e}");
 }

@@ -78,12 +78,17 @@ pub(super) fn effect(
         damped.sweep.f_min_hz.min(target),
         damped.sweep.f_max_hz.max(target),
     );
+    // The design stands even if the band's search gives up (a band over many decades).
+    let band = effect.band_within(target, range).unwrap_or_else(|e| {
+        eprintln!("damperlab: warning: the band is not reported: {e}");
+        None
+    });
     Ok((
         damped_file,
         DesignEffect {
             output: probe.label,
             at_target: effect.at(target),
-            band: effect.band_within(target, range)?,
+            band,
         },
     ))
 }

@@ -48,6 +48,10 @@ pub const EDGE_TOLERANCE: f64 = 1e-10;
 pub const MAX_STEP: f64 = 5e-3;
 /// Smallest relative step, for lightly damped or undamped models.
 pub const MIN_STEP: f64 = 2.5e-4;
+/// Most frequencies the search for one edge evaluates before it gives up (a band that spans
+/// decades of frequency, or a target far below the range's top): a few hundred milliseconds
+/// on a small model.
+pub const MAX_EVALUATIONS: usize = 50_000;
 /// The mistuning factors on k_d that [`mistune`] accepts (the page's slider spans 0.8 to 1.2).
 pub const MISTUNING_RANGE: (f64, f64) = (0.25, 4.0);
 
@@ -334,11 +338,19 @@ impl<'a> Effect<'a> {
             return Ok(None);
         }
         let marks = self.marks();
-        let mut edge = |upward: bool| -> Edge {
+        let mut edge = |upward: bool| -> Result<Edge, SolveError> {
             let end = if upward { high_hz } else { low_hz };
             let (mut f, mut value) = (target_hz, inside);
             let mut batch = Vec::with_capacity(BATCH);
+            let start = evaluations;
             while f != end {
+                if evaluations - start > MAX_EVALUATIONS {
+                    return Err(SolveError::Request(format!(
+                        "the band around {} Hz still holds at {} Hz after {MAX_EVALUATIONS} frequencies, the most the search evaluates: search within a narrower range",
+                        readable(target_hz),
+                        readable(f)
+                    )));
+                }
                 // The grid's next points, evaluated together.
                 batch.clear();
                 let mut g = f;
@@ -359,15 +371,15 @@ impl<'a> Effect<'a> {
                     if next_value > 0.0 {
                         let (root, used) = brent(&s, (f, value), (next, next_value));
                         evaluations += used;
-                        return Edge::Crossing(root);
+                        return Ok(Edge::Crossing(root));
                     }
                     (f, value) = (next, next_value);
                 }
             }
-            Edge::RangeEnd(end)
+            Ok(Edge::RangeEnd(end))
         };
-        let high = edge(true);
-        let low = edge(false);
+        let high = edge(true)?;
+        let low = edge(false)?;
         Ok(Some(Band {
             low,
             high,
@@ -415,6 +427,15 @@ impl<'a> Effect<'a> {
             let mark = below.checked_sub(1).map(|k| marks[k]);
             (f - step).max(mark.unwrap_or(f64::NEG_INFINITY)).max(end)
         }
+    }
+}
+
+/// A frequency as plain decimals where that reads well, else in e-notation.
+fn readable(f: f64) -> String {
+    if f == 0.0 || (1e-3..1e7).contains(&f.abs()) {
+        format!("{f}")
+    } else {
+        format!("{f:e}")
     }
 }
 
