@@ -461,21 +461,32 @@ impl RunUp {
         Ok(self.is_done())
     }
 
-    /// The outputs now.
-    fn output_values(&self) -> impl Iterator<Item = f64> + '_ {
-        let state = match self.quantity {
+    /// The state the outputs read: displacement, velocity or acceleration.
+    fn state(&self) -> &DVector<f64> {
+        match self.quantity {
             Quantity::Displacement => &self.x,
             Quantity::Velocity => &self.v,
             Quantity::Acceleration => &self.a,
-        };
+        }
+    }
+
+    /// The outputs now.
+    fn output_values(&self) -> impl Iterator<Item = f64> + '_ {
+        let state = self.state();
         self.rows
             .iter()
             .map(move |row| row.iter().map(|&(k, c)| c * state[k]).sum())
     }
 
+    /// Keeps each output's largest |y| since the last sample (every step, without allocating).
     fn observe(&mut self) {
-        let values: Vec<f64> = self.output_values().collect();
-        for (m, y) in self.block_max.iter_mut().zip(values) {
+        let state = match self.quantity {
+            Quantity::Displacement => &self.x,
+            Quantity::Velocity => &self.v,
+            Quantity::Acceleration => &self.a,
+        };
+        for (m, row) in self.block_max.iter_mut().zip(&self.rows) {
+            let y: f64 = row.iter().map(|&(k, c)| c * state[k]).sum();
             *m = m.max(y.abs());
         }
     }
