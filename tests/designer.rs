@@ -82,7 +82,14 @@ fn den_hartog_and_mistuning() {
     let zeta = (3.0 * mu / (8.0 * (1.0 + mu).powi(3))).sqrt();
     common::assert_close(p.design.zeta.unwrap(), zeta, 1e-12);
     let w = a.modes.omega[1];
-    common::assert_close(p.design.damping, 2.0 * zeta * 0.5 * w, 1e-9);
+    common::assert_close(p.design.optimal_damping, 2.0 * zeta * 0.5 * w, 1e-9);
+    // The dashpot is that optimum less what the model's Rayleigh β puts across the damper's
+    // spring (solver::damper: the damping across the spring is then Den Hartog's).
+    common::assert_close(
+        p.design.damping,
+        p.design.optimal_damping - model.beta * p.design.stiffness,
+        1e-12,
+    );
     // The spring in the file is the design's, mistuned by 10 %.
     let spring = p
         .file
