@@ -24,20 +24,18 @@ const UNCOUPLED: f64 = 1e-6;
 /// factor. `None` for a rigid-body mode (no spring holds it) or a model without springs.
 pub fn raise_mode(model: &Model, energy: &Energy, i: usize) -> Option<String> {
     let mode = energy.modes.get(i)?;
-    let ranking = energy.sensitivities(i);
-    let top = ranking.first()?;
-    if top.share <= 0.0 {
+    // The largest share and the springs within a tie of it, in model order: the head of
+    // `Energy::sensitivities`'s ranking, without its sort (which would cost the page).
+    let shares = mode.springs.as_ref()?;
+    let top = shares.iter().map(|e| e.share).fold(0.0, f64::max);
+    if top <= 0.0 {
         return None;
     }
-    let mut tied: Vec<usize> = ranking
+    let tied: Vec<String> = shares
         .iter()
-        .take_while(|s| top.share - s.share <= TIE * top.share)
-        .map(|s| s.spring)
-        .collect();
-    tied.sort_unstable();
-    let tied: Vec<String> = tied
-        .iter()
-        .map(|&s| format!("“{}”", model.springs[s].id))
+        .zip(&model.springs)
+        .filter(|(e, _)| top - e.share <= TIE * top)
+        .map(|(_, link)| format!("“{}”", link.id))
         .collect();
     let percent = |x: f64| sig(x * 100.0, 2);
     let (who, holds) = if tied.len() == 1 {
@@ -53,8 +51,8 @@ pub fn raise_mode(model: &Model, energy: &Energy, i: usize) -> Option<String> {
         "To raise mode {} ({} Hz) most, stiffen {who}: {holds} {} % of the mode's strain energy, so 10 % more stiffness raises the frequency by about {} %.",
         i + 1,
         sig(mode.frequency_hz, 4),
-        percent(top.share),
-        percent(top.share * 0.05),
+        percent(top),
+        percent(top * 0.05),
     );
     if mode.is_repeated() {
         text += &format!(

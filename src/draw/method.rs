@@ -146,25 +146,34 @@ impl LinkStep {
             }
         }
         let g = DMatrix::from_diagonal(&nalgebra::DVector::from_column_slice(&rows.values));
-        // The same sums, in the same order, as the assembly's `LinkRows::add_to`.
+        // Ascending and once each, by insertion: the page carries no sort for this (each
+        // sort instantiated costs it kilobytes), and a link touches at most six DOFs.
+        let mut dofs: Vec<usize> = Vec::with_capacity(rows.dofs.len());
+        for &k in &rows.dofs {
+            if let Err(at) = dofs.binary_search(&k) {
+                dofs.insert(at, k);
+            }
+        }
+        // The same sums, in the same order, as the assembly's `LinkRows::add_to`, entry by
+        // entry in row-major order.
         let mut part: Vec<(usize, usize, f64)> = Vec::new();
-        let mut dofs = rows.dofs.clone();
-        dofs.sort_unstable();
-        dofs.dedup();
-        for (ka, &ia) in rows.dofs.iter().enumerate() {
-            for (kb, &ib) in rows.dofs.iter().enumerate() {
-                let mut sum = 0.0;
-                for r in 0..3 {
-                    sum += rows.rows[r][ka] * rows.values[r] * rows.rows[r][kb];
+        for &ia in &dofs {
+            for &ib in &dofs {
+                let mut total = 0.0;
+                for (ka, _) in rows.dofs.iter().enumerate().filter(|e| *e.1 == ia) {
+                    for (kb, _) in rows.dofs.iter().enumerate().filter(|e| *e.1 == ib) {
+                        let mut sum = 0.0;
+                        for r in 0..3 {
+                            sum += rows.rows[r][ka] * rows.values[r] * rows.rows[r][kb];
+                        }
+                        total += sum;
+                    }
                 }
-                match part.iter_mut().find(|(i, j, _)| (*i, *j) == (ia, ib)) {
-                    Some(entry) => entry.2 += sum,
-                    None => part.push((ia, ib, sum)),
+                if total != 0.0 {
+                    part.push((ia, ib, total));
                 }
             }
         }
-        part.retain(|e| e.2 != 0.0);
-        part.sort_by_key(|e| (e.0, e.1));
         LinkStep {
             id: link.id.clone(),
             dofs,
@@ -476,11 +485,29 @@ fn couplings(asm: &Assembly, modes: &Modes, c_hat: &DMatrix<f64>) -> Vec<ModalCo
             });
         }
     }
-    list.sort_by(|a, b| {
-        let key = |c: &ModalCoupling| c.index.unwrap_or(f64::INFINITY);
-        key(b).total_cmp(&key(a))
-    });
-    list
+    let keys: Vec<f64> = list
+        .iter()
+        .map(|c| -c.index.unwrap_or(f64::INFINITY))
+        .collect();
+    ascending(&keys).into_iter().map(|k| list[k]).collect()
+}
+
+/// The indices of `keys` in ascending order, equal keys in index order (a stable sort). It
+/// sorts through the page's one sort of `f64`: every other sort the page instantiates costs
+/// it kilobytes.
+pub fn ascending(keys: &[f64]) -> Vec<usize> {
+    let mut sorted = keys.to_vec();
+    sorted.sort_by(f64::total_cmp);
+    let mut order = vec![usize::MAX; keys.len()];
+    for (k, key) in keys.iter().enumerate() {
+        // The first free slot among the equal keys: equal keys keep their order.
+        let mut at = sorted.partition_point(|v| v.total_cmp(key).is_lt());
+        while order[at] != usize::MAX {
+            at += 1;
+        }
+        order[at] = k;
+    }
+    order
 }
 
 /// Step 6 for one mode at one frequency.

@@ -84,11 +84,13 @@ pub fn periodic_response(
         };
         base_hz = Some(*f0);
         for (order, force) in list {
-            let index = match terms.iter().position(|(o, _)| o == order) {
-                Some(i) => i,
-                None => {
-                    terms.push((*order, DVector::from_element(n, C64::new(0.0, 0.0))));
-                    terms.len() - 1
+            // Kept in ascending order as they come, rather than sorted after: a sort costs
+            // the page kilobytes of code.
+            let index = match terms.binary_search_by_key(order, |t| t.0) {
+                Ok(i) => i,
+                Err(i) => {
+                    terms.insert(i, (*order, DVector::from_element(n, C64::new(0.0, 0.0))));
+                    i
                 }
             };
             asm.add_point_force(model, load.body, load.at, force, &mut terms[index].1);
@@ -99,7 +101,6 @@ pub fn periodic_response(
             "the model has no periodic load (kind \"periodic\"): nothing to analyse".to_owned(),
         ));
     };
-    terms.sort_by_key(|t| t.0);
 
     let mut static_part = DVector::zeros(n);
     if let Some((_, f0)) = terms.iter().find(|(o, _)| *o == 0) {
@@ -132,23 +133,24 @@ pub fn periodic_response(
         });
         for (mode, fi, zeta, damped_pole) in resonances(modes, poles) {
             if (frequency_hz - fi).abs() <= NEAR_RESONANCE * fi {
-                near_resonance.push(NearResonance {
-                    order: *order,
-                    frequency_hz,
-                    mode: mode + 1,
-                    mode_frequency_hz: fi,
-                    damping_ratio: zeta,
-                    damped_pole,
+                // By order (the loop's), then by the resonance's frequency.
+                let at = near_resonance.partition_point(|x: &NearResonance| {
+                    x.order < *order || (x.order == *order && x.mode_frequency_hz <= fi)
                 });
+                near_resonance.insert(
+                    at,
+                    NearResonance {
+                        order: *order,
+                        frequency_hz,
+                        mode: mode + 1,
+                        mode_frequency_hz: fi,
+                        damping_ratio: zeta,
+                        damped_pole,
+                    },
+                );
             }
         }
     }
-
-    near_resonance.sort_by(|a, b| {
-        (a.order, a.mode_frequency_hz)
-            .partial_cmp(&(b.order, b.mode_frequency_hz))
-            .expect("finite")
-    });
     let samples = samples.max(2);
     let period = 1.0 / base_hz;
     let times: Vec<f64> = (0..samples)
