@@ -1,6 +1,7 @@
 //! Draws [`ChartData`] on a canvas with plotters: amplitude (log or linear) above, phase below,
-//! a shared frequency axis, dashed markers at the natural frequencies, the excitation-frequency
-//! cursor, and a mark on every clipped point. Curves differ by dash as well as colour.
+//! a shared frequency axis, dashed markers at the natural frequencies, dotted ones at a periodic
+//! load's harmonic frequencies, the excitation-frequency cursor, and a mark on every clipped
+//! point. Curves differ by dash as well as colour.
 //! Returns the plotting area's geometry so that a pointer can drag the cursor.
 
 use plotters::prelude::*;
@@ -11,19 +12,11 @@ use web_sys::HtmlCanvasElement;
 use super::chart_data::{ChartData, ChartGeometry, Curve, Role};
 use super::format::with_unit;
 
-/// Okabe–Ito colours for curves, in order.
-pub const CURVE_COLOURS: [(u8, u8, u8); 6] = [
-    (0, 114, 178),
-    (213, 94, 0),
-    (0, 158, 115),
-    (204, 121, 167),
-    (86, 180, 233),
-    (120, 94, 240),
-];
+pub use super::chart_data::CURVE_COLOURS;
 /// Dash pattern per curve (dash, gap) in CSS px; (0, 0) is solid.
 pub const CURVE_DASHES: [(u32, u32); 6] = [(0, 0), (9, 5), (2, 4), (14, 4), (5, 3), (1, 7)];
 
-fn colour(index: usize) -> RGBColor {
+pub(crate) fn colour(index: usize) -> RGBColor {
     let (r, g, b) = CURVE_COLOURS[index % CURVE_COLOURS.len()];
     RGBColor(r, g, b)
 }
@@ -103,6 +96,30 @@ pub fn draw(
             format!("f{mode}"),
             (f, y1),
             font(11.0).color(&RGBColor(90, 90, 90)),
+        )))
+        .map_err(|e| e.to_string())?;
+    }
+    // The periodic load's harmonic frequencies, dotted in the loads' colour, labelled `n×` at
+    // the foot (the curves are the response to the harmonic loads; these mark where the
+    // periodic load drives).
+    for m in &data.harmonic_markers {
+        let purple = RGBColor(142, 42, 107);
+        let style = ShapeStyle {
+            color: purple.mix(0.8),
+            filled: false,
+            stroke_width: px(1.5) as u32,
+        };
+        amp.draw_series(DashedLineSeries::new(
+            vec![(m.frequency_hz, y0), (m.frequency_hz, y1)],
+            px(2.0),
+            px(3.0),
+            style,
+        ))
+        .map_err(|e| e.to_string())?;
+        amp.draw_series(std::iter::once(Text::new(
+            format!("{}×", m.order),
+            (m.frequency_hz, y0 + 0.1 * (y1 - y0)),
+            font(11.0).color(&purple),
         )))
         .map_err(|e| e.to_string())?;
     }

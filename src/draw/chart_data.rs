@@ -11,6 +11,16 @@
 use crate::model::{Axis, C64, Model, Probe};
 use crate::solver::{Modes, Quantity, Response};
 
+/// Okabe–Ito colours for curves, in order (also the periodic charts' orders).
+pub const CURVE_COLOURS: [(u8, u8, u8); 6] = [
+    (0, 114, 178),
+    (213, 94, 0),
+    (0, 158, 115),
+    (204, 121, 167),
+    (86, 180, 233),
+    (120, 94, 240),
+];
+
 /// One sample of a curve.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct CurvePoint {

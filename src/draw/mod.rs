@@ -2,16 +2,19 @@
 //! and in Node: the view transform ([`view`]), the model scene with hit-testing and handles
 //! ([`scene`]), snapping ([`snap`]), the pointer's state machine ([`interaction`]), animation
 //! displacements ([`motion`]), chart data ([`chart_data`]), number formatting ([`format`]), the
-//! method's steps as tables ([`method`]), a periodic load's harmonics and response
-//! ([`periodic`]) and the sentences that say what to change ([`advice`]). The canvas
-//! renderers ([`canvas`], [`chart`]) only exist on wasm32: they stroke what the geometry says,
-//! with web_sys and plotters, and know nothing of Yew.
+//! method's steps as tables ([`method`]), what the glass-box views show beside them
+//! ([`glass`]) and those views as HTML text ([`markup`]), a periodic load's harmonics and
+//! response ([`periodic`]) and the sentences that say what to change ([`advice`]). The canvas
+//! renderers ([`canvas`], [`chart`], [`periodic_chart`]) only exist on wasm32: they stroke what
+//! the geometry says, with web_sys and plotters, and know nothing of Yew.
 
 pub mod advice;
 pub mod chart_data;
 pub mod design;
 pub mod format;
+pub mod glass;
 pub mod interaction;
+pub mod markup;
 pub mod method;
 pub mod motion;
 pub mod periodic;
@@ -23,3 +26,5 @@ pub mod view;
 pub mod canvas;
 #[cfg(target_arch = "wasm32")]
 pub mod chart;
+#[cfg(target_arch = "wasm32")]
+pub mod periodic_chart;

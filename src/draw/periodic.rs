@@ -198,7 +198,7 @@ pub fn near_resonance_warnings(list: &[NearResonance]) -> Vec<String> {
 /// The harmonic frequencies of the model's periodic loads in `f_range` (Hz), orders ≥ 1,
 /// ascending, each once.
 pub fn harmonic_markers(model: &Model, f_range: (f64, f64)) -> Vec<HarmonicMarker> {
-    let mut list: Vec<HarmonicMarker> = load_harmonics(model)
+    let list: Vec<HarmonicMarker> = load_harmonics(model)
         .into_iter()
         .filter(|h| h.order > 0 && h.frequency_hz >= f_range.0 && h.frequency_hz <= f_range.1)
         .map(|h| HarmonicMarker {
@@ -206,7 +206,12 @@ pub fn harmonic_markers(model: &Model, f_range: (f64, f64)) -> Vec<HarmonicMarke
             frequency_hz: h.frequency_hz,
         })
         .collect();
-    list.sort_by_key(|m| m.order);
-    list.dedup_by_key(|m| m.order);
-    list
+    // Through the page's one index sort (a sort of its own would cost the page kilobytes).
+    let orders: Vec<f64> = list.iter().map(|m| m.order as f64).collect();
+    let mut sorted: Vec<HarmonicMarker> = super::method::ascending(&orders)
+        .into_iter()
+        .map(|k| list[k])
+        .collect();
+    sorted.dedup_by_key(|m| m.order);
+    sorted
 }
