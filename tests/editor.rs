@@ -842,6 +842,7 @@ impl Rig {
             size: [800.0, 500.0],
             grid: true,
             handles: !self.state.present,
+            spring_weights: None,
         });
     }
 

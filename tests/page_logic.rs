@@ -383,6 +383,7 @@ fn scene_of(
         size: [800.0, 500.0],
         grid: false,
         handles: false,
+        spring_weights: None,
     };
     (scene::build(&input), view)
 }
@@ -597,4 +598,71 @@ fn motion_of_another_model_moves_nothing_and_does_not_panic() {
     );
     let still = displacements(&model, dofs, &[], 0.0, 1.0);
     assert!(still.iter().all(|q| *q == [0.0; 3]));
+}
+
+/// The model view's strain-energy weights: each spring drawn with its share of the mode's
+/// strain energy, the larger shares written beside it, and hit-testing as wide as the line.
+#[wasm_bindgen_test(unsupported = test)]
+fn springs_are_drawn_by_their_strain_energy_and_hit_as_drawn() {
+    let (file, model) = damperlab::catalog::load("paper-block-damper").unwrap();
+    let a = Analysis::new(&model).unwrap();
+    let energy = damperlab::solver::Energy::new(&model, &a.assembly, &a.modes);
+    let weights = damperlab::draw::glass::spring_weights(&energy, 1).unwrap();
+    let view = ViewTransform::fit(model_bounds(&file, &model), [800.0, 500.0], 30.0);
+    let probes = chart_probes(&model);
+    let s = scene::build(&SceneInput {
+        file: &file,
+        model: &model,
+        view: &view,
+        motion: None,
+        selection: None,
+        probes: &probes,
+        size: [800.0, 500.0],
+        grid: false,
+        handles: false,
+        spring_weights: Some(&weights),
+    });
+    for (k, w) in weights.iter().enumerate() {
+        let items: Vec<_> = s
+            .items
+            .iter()
+            .filter(|i| i.target == Some(Target::Spring(k)) && i.style != Style::ShareLabel)
+            .collect();
+        assert!(!items.is_empty());
+        assert!(items.iter().all(|i| i.weight == Some(*w)));
+        let label = format!("{} %", sig(w * 100.0, 2));
+        let labelled = s.items.iter().any(|i| {
+            i.style == Style::ShareLabel
+                && i.target == Some(Target::Spring(k))
+                && matches!(&i.prim, Prim::Text { text, .. } if *text == label)
+        });
+        assert_eq!(labelled, *w >= scene::SHARE_LABEL, "spring {k}: {label}");
+    }
+    // Nothing but springs carries a weight.
+    assert!(
+        s.items
+            .iter()
+            .filter(|i| i.weight.is_some())
+            .all(|i| matches!(i.target, Some(Target::Spring(_))))
+    );
+
+    // A line drawn 5 px wider is hit 2.5 px farther from its centre line.
+    let line = |weight| scene::Scene {
+        items: vec![scene::Item {
+            prim: Prim::Polyline(vec![[0.0, 0.0], [100.0, 0.0]]),
+            style: Style::Spring,
+            target: Some(Target::Spring(0)),
+            selected: false,
+            handle: None,
+            weight,
+        }],
+    };
+    let beside = [50.0, scene::HIT_TOLERANCE + 2.0];
+    assert_eq!(scene::hit(&line(None), beside, scene::HIT_TOLERANCE), None);
+    assert_eq!(
+        scene::hit(&line(Some(1.0)), beside, scene::HIT_TOLERANCE),
+        Some(Target::Spring(0))
+    );
+    assert_eq!(line(Some(1.0)).items[0].extra_width(), scene::WEIGHT_PX);
+    assert_eq!(line(Some(0.0)).items[0].extra_width(), 0.0);
 }

@@ -125,6 +125,12 @@ fn look(style: Style) -> Look {
             font: "12px system-ui, sans-serif",
             ..plain
         },
+        Style::ShareLabel => Look {
+            stroke: None,
+            fill: Some("#333"),
+            font: "600 11px system-ui, sans-serif",
+            ..plain
+        },
     }
 }
 
@@ -182,11 +188,9 @@ fn path(ctx: &CanvasRenderingContext2d, points: &[[f64; 2]], closed: bool) {
 
 fn draw_item(ctx: &CanvasRenderingContext2d, item: &Item) -> Result<(), JsValue> {
     let l = look(item.style);
-    ctx.set_line_width(if item.selected {
-        l.width + 1.5
-    } else {
-        l.width
-    });
+    // A spring's strain-energy weight widens it (the same width hit-testing uses).
+    let width = l.width + item.extra_width();
+    ctx.set_line_width(if item.selected { width + 1.5 } else { width });
     let stroke = if item.selected {
         Some(SELECTED)
     } else {
@@ -270,7 +274,10 @@ fn draw_item(ctx: &CanvasRenderingContext2d, item: &Item) -> Result<(), JsValue>
                 Align::Centre => "center",
                 Align::Left => "left",
             });
-            if matches!(item.style, Style::BodyLabel | Style::DraftLabel) {
+            if matches!(
+                item.style,
+                Style::BodyLabel | Style::DraftLabel | Style::ShareLabel
+            ) {
                 // A halo keeps the name readable over springs and outlines.
                 ctx.set_line_width(3.0);
                 ctx.set_stroke_style_str("rgba(255, 255, 255, 0.85)");

@@ -14,6 +14,7 @@ use super::StateHandle;
 use super::chart_view::ChartView;
 use super::controls::AnimationControls;
 use super::designer::DesignerPanel;
+use super::glass_box::GlassBox;
 use super::header::{Header, download};
 use super::model_view::ModelView;
 use super::modes_table::ModesTable;
@@ -267,6 +268,8 @@ pub fn App() -> Html {
         excitation_hz: excitation,
         forced: (*forced).clone(),
         exact_damping: refined.as_ref().map(|r| r.damping.clone()),
+        exact_poles: refined.as_ref().map(|r| r.poles.clone()),
+        derived: computed.derived.clone(),
         inputs: computed.inputs.clone(),
         plan: plan.clone(),
         preview: preview.clone(),
@@ -400,6 +403,7 @@ pub fn App() -> Html {
                     </section>
                     <div class="panel-tools">
                         <DesignerPanel results={results.clone()} />
+                        <GlassBox results={results.clone()} />
                     </div>
                     <section class="panel panel-properties" aria-labelledby="properties-heading">
                         <h2 id="properties-heading">{ "Properties" }</h2>

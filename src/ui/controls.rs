@@ -62,6 +62,9 @@ pub fn AnimationControls(props: &Props) -> Html {
             <button type="button" id="play-pause" class="button" onclick={toggle} aria-pressed={(!view.playing).to_string()}>
                 { if view.playing { "❚❚ Pause" } else { "▶ Play" } }
             </button>
+            if view.animation == Animation::Mode {
+                <span class="small muted" id="strain-hint">{ "Springs: line weight and % show each one's share of the mode's strain energy." }</span>
+            }
             <label class="amplitude">
                 { "amplitude " }
                 <input type="range" id="amplitude" min="0" max="100" step="1" value={format!("{:.0}", view.amplitude * 100.0)} oninput={amplitude} />

@@ -9,6 +9,7 @@ mod contract;
 mod controls;
 mod designer;
 mod fields;
+mod glass_box;
 mod header;
 mod inspector;
 mod model_view;

@@ -1,5 +1,6 @@
-//! The natural-frequency table: f, ζ and the dominant motion of each mode; a row selects the
-//! mode for the animation.
+//! The natural-frequency table: f, ζ, the dominant motion of each mode and the spring that
+//! holds most of its strain energy; a row selects the mode for the animation, and the line
+//! under the table says which spring to stiffen to raise the selected mode most.
 
 use yew::prelude::*;
 
@@ -29,6 +30,18 @@ pub fn ModesTable(props: &Props) -> Html {
     let proportional = modes.proportional;
     // Exact damping; with dashpots it arrives a moment after the frequencies.
     let damping = props.results.damping();
+    let energy = props.results.energy();
+    let model = &props.results.model;
+    let dominant = |i: usize| -> String {
+        energy
+            .as_ref()
+            .and_then(|e| crate::draw::glass::dominant(model, e, i))
+            .unwrap_or_else(|| "—".to_owned())
+    };
+    let raise = energy
+        .as_ref()
+        .filter(|_| state.view.mode < modes.len())
+        .and_then(|e| crate::draw::advice::raise_mode(model, e, state.view.mode));
     let rows = (0..modes.len()).map(|i| {
         let selected = state.view.mode == i && state.view.animation == Animation::Mode;
         let onclick = {
@@ -58,6 +71,7 @@ pub fn ModesTable(props: &Props) -> Html {
                 <td class="num frequency">{ frequency }</td>
                 <td class="num">{ zeta }</td>
                 <td class="motion">{ describe(&analysis.assembly, modes, i) }</td>
+                <td class="dominant">{ dominant(i) }</td>
             </tr>
         }
     });
@@ -66,10 +80,13 @@ pub fn ModesTable(props: &Props) -> Html {
             { for advice }
             <table class="modes-table" id="modes-table" aria-busy={damping.is_none().to_string()}>
                 <thead>
-                    <tr><th scope="col">{ "mode" }</th><th scope="col" class="num">{ "f (Hz)" }</th><th scope="col" class="num">{ "ζ" }</th><th scope="col">{ "motion" }</th></tr>
+                    <tr><th scope="col">{ "mode" }</th><th scope="col" class="num">{ "f (Hz)" }</th><th scope="col" class="num">{ "ζ" }</th><th scope="col">{ "motion" }</th><th scope="col" title="the spring holding the largest share of the mode's strain energy">{ "most strain in" }</th></tr>
                 </thead>
                 <tbody>{ for rows }</tbody>
             </table>
+            if let Some(text) = raise {
+                <p class="small raise-mode" id="raise-mode">{ text }</p>
+            }
             <p class="muted small">
                 { if proportional { "Rayleigh damping: ζ = α/(2ω) + βω/2." } else { "With dashpots: ζ from the state-space eigenvalues." } }
                 if modes.rigid_count() > 0 {

@@ -4,13 +4,15 @@
 //! document by a frame; `revision` says which document they are of. Compared by their keys
 //! only, so components re-render when the inputs change, never by comparing matrices.
 
+use std::cell::OnceCell;
 use std::rc::Rc;
 
 use crate::doc::{AppState, chart_probes};
 use crate::draw::design::Plan;
 use crate::model::{Model, ModelFile, Probe};
 use crate::solver::{
-    Analysis, Method, ModeDamping, Quantity, Response, Solution, sweep_frequencies,
+    Analysis, DampedPoles, Energy, Method, ModeDamping, Quantity, Response, Solution,
+    sweep_frequencies,
 };
 
 /// The analysis of one revision of the document, for one response quantity.
@@ -29,6 +31,15 @@ pub struct Computed {
     /// When the pointer moves this analysis includes happened (ms), for the chart to close
     /// the measurement from pointer to chart once.
     pub inputs: Rc<std::cell::RefCell<Vec<f64>>>,
+    /// What views derive from this analysis on demand (see [`Derived`]).
+    pub derived: Rc<Derived>,
+}
+
+/// What is derived from one analysis only when a view asks for it, then kept with the
+/// analysis: computed at most once per revision, and never while nothing shows it.
+#[derive(Default)]
+pub struct Derived {
+    energy: OnceCell<Option<Rc<Energy>>>,
 }
 
 /// Analyses the state's document: the modes (with each mode's damping estimated: exact damping
@@ -61,6 +72,7 @@ pub fn compute(state: &AppState, now: impl Fn() -> f64, inputs: Vec<f64>) -> Com
         analysis_ms,
         response_ms: now() - start,
         inputs: Rc::new(std::cell::RefCell::new(inputs)),
+        derived: Rc::default(),
     }
 }
 
@@ -70,6 +82,8 @@ pub struct Refined {
     pub revision: u64,
     pub quantity: Quantity,
     pub damping: Rc<Vec<ModeDamping>>,
+    /// The damped poles themselves (for the periodic load's resonance warnings).
+    pub poles: Rc<DampedPoles>,
     pub response: Rc<Option<Response>>,
 }
 
@@ -95,6 +109,7 @@ pub fn refine(computed: &Computed) -> Option<Refined> {
         revision: computed.revision,
         quantity: computed.quantity,
         damping: Rc::new(damping),
+        poles: Rc::new(poles),
         response: Rc::new(response),
     })
 }
@@ -171,6 +186,10 @@ pub struct Results {
     pub forced: Rc<Option<Solution>>,
     /// With dashpots: each mode's exact damping, once computed for this revision.
     pub exact_damping: Option<Rc<Vec<ModeDamping>>>,
+    /// With dashpots: the damped poles, once computed for this revision.
+    pub exact_poles: Option<Rc<DampedPoles>>,
+    /// Derived on demand from the analysis (see [`Derived`]).
+    pub derived: Rc<Derived>,
     /// The pointer moves whose results these are the first to show (see [`Computed::inputs`]).
     pub inputs: Rc<std::cell::RefCell<Vec<f64>>>,
     /// The damper designer's plan, while it is open.
@@ -191,6 +210,25 @@ impl Results {
         } else {
             self.exact_damping.as_deref().map(|d| d.as_slice())
         }
+    }
+
+    /// The damped poles if they are known (always with Rayleigh damping: none), else `None`
+    /// while the state-space eigenvalues are being computed.
+    pub fn poles(&self) -> Option<&DampedPoles> {
+        let a = self.analysis.as_ref().as_ref().ok()?;
+        a.poles.as_ref().or(self.exact_poles.as_deref())
+    }
+
+    /// The energy per mode ([`Energy`]), computed on the first call for this analysis;
+    /// `None` when the model could not be analysed.
+    pub fn energy(&self) -> Option<Rc<Energy>> {
+        self.derived
+            .energy
+            .get_or_init(|| {
+                let a = self.analysis.as_ref().as_ref().ok()?;
+                Some(Rc::new(Energy::new(&self.model, &a.assembly, &a.modes)))
+            })
+            .clone()
     }
 }
 

@@ -91,7 +91,8 @@ pub fn hit(scene: &Scene, p: [f64; 2], tolerance: f64) -> Option<Target> {
     let mut best: Option<(f64, usize, Target)> = None;
     for (index, item) in scene.items.iter().enumerate() {
         let Some(target) = item.target else { continue };
-        let d = distance(p, item);
+        // A spring drawn thick by its strain energy is as thick to the pointer.
+        let d = (distance(p, item) - 0.5 * item.extra_width()).max(0.0);
         if d > tolerance {
             continue;
         }

@@ -67,6 +67,8 @@ pub enum Style {
     /// What a tool is drawing (a body's outline, a coil's line) and its read-out.
     Draft,
     DraftLabel,
+    /// A spring's share of the selected mode's strain energy, beside it.
+    ShareLabel,
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -78,6 +80,8 @@ pub struct Item {
     pub selected: bool,
     /// The handle this item draws, for dragging.
     pub handle: Option<Handle>,
+    /// A spring's share of the selected mode's strain energy (see [`SceneInput::spring_weights`]).
+    pub weight: Option<f64>,
 }
 
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -100,6 +104,23 @@ pub struct SceneInput<'a> {
     pub grid: bool,
     /// Draw the selected part's handles (the editor is unlocked).
     pub handles: bool,
+    /// Each spring's share of the selected mode's strain energy (0 to 1, in model order),
+    /// drawn as line weight with a percentage beside the larger ones; `None`: plain springs.
+    pub spring_weights: Option<&'a [f64]>,
+}
+
+/// Extra line width (px) of a spring holding all of a mode's strain energy.
+pub const WEIGHT_PX: f64 = 5.0;
+
+/// Springs with at least this share of the strain energy get their percentage written beside.
+pub const SHARE_LABEL: f64 = 0.1;
+
+impl Item {
+    /// How much wider than its style this item is drawn (px): a spring's strain-energy
+    /// weight. Hit-testing widens it by the same, so what looks thick is as easy to click.
+    pub fn extra_width(&self) -> f64 {
+        self.weight.map_or(0.0, |w| WEIGHT_PX * w.clamp(0.0, 1.0))
+    }
 }
 
 mod handles;
@@ -141,6 +162,12 @@ pub fn build(input: &SceneInput) -> Scene {
     if input.grid {
         grid(input, &mut s);
     }
+    let weight_of = |target: Option<Target>, style: Style| match (target, style) {
+        (Some(Target::Spring(i)), Style::Spring | Style::Bushing) => {
+            input.spring_weights.and_then(|w| w.get(i).copied())
+        }
+        _ => None,
+    };
     let mut push = |prim: Prim, style: Style, target: Option<Target>| {
         let selected = target.is_some() && target == input.selection;
         s.items.push(Item {
@@ -149,6 +176,7 @@ pub fn build(input: &SceneInput) -> Scene {
             target,
             selected,
             handle: None,
+            weight: weight_of(target, style),
         });
     };
 
@@ -163,7 +191,9 @@ pub fn build(input: &SceneInput) -> Scene {
         }
     }
 
-    // Springs and dashpots first, so that bodies are drawn over their ends.
+    // Springs and dashpots first, so that bodies are drawn over their ends; the springs'
+    // shares of strain energy after the bodies, so that they stay readable.
+    let mut shares = Vec::new();
     let springs = input
         .file
         .springs
@@ -184,6 +214,13 @@ pub fn build(input: &SceneInput) -> Scene {
             Some(Target::Spring(i)),
             &mut push,
         );
+        if let Some(w) = input
+            .spring_weights
+            .and_then(|w| w.get(i).copied())
+            .filter(|w| *w >= SHARE_LABEL)
+        {
+            shares.push((share_label_at(input, link, kind, (from_at, to_at)), w, i));
+        }
     }
     for (i, (link, (kind, from_at, to_at))) in input.model.dashpots.iter().zip(dashpots).enumerate()
     {
@@ -210,6 +247,18 @@ pub fn build(input: &SceneInput) -> Scene {
             },
             Style::BodyLabel,
             target,
+        );
+    }
+
+    for (at, w, i) in shares {
+        push(
+            Prim::Text {
+                at,
+                text: format!("{} %", super::format::sig(w * 100.0, 2)),
+                align: Align::Centre,
+            },
+            Style::ShareLabel,
+            Some(Target::Spring(i)),
         );
     }
 
@@ -300,6 +349,7 @@ pub fn build(input: &SceneInput) -> Scene {
                 target: None,
                 selected: false,
                 handle: Some(handle),
+                weight: None,
             });
         }
     }
@@ -341,6 +391,7 @@ fn grid(input: &SceneInput, s: &mut Scene) {
             target: None,
             selected: false,
             handle: None,
+            weight: None,
         });
     }
 }
@@ -383,6 +434,37 @@ fn draw_link(
             bushing(input, link, style, target, push);
         }
     }
+}
+
+/// Where a spring's share of the strain energy is written: beside a coil's middle, or for a
+/// bushing a little outside it, away from the body it holds.
+fn share_label_at(
+    input: &SceneInput,
+    link: &crate::model::Link,
+    kind: LinkKind,
+    (from_at, to_at): (Option<[f64; 2]>, Option<[f64; 2]>),
+) -> [f64; 2] {
+    let (a, b) = match kind {
+        LinkKind::Coil => (from_at.unwrap_or(link.at), to_at.unwrap_or(link.at)),
+        LinkKind::Bushing => (link.at, link.at),
+    };
+    let (a, b) = (input.screen(link.from, a), input.screen(link.to, b));
+    let mid = mul(add(a, b), 0.5);
+    let away = match (kind, link.to, link.from) {
+        (LinkKind::Coil, _, _) => [b[1] - a[1], a[0] - b[0]],
+        (_, End::Body(j), _) | (_, _, End::Body(j)) => sub(
+            mid,
+            input.screen(End::Body(j), input.model.bodies[j].centre),
+        ),
+        _ => [1.0, -1.0],
+    };
+    let length = norm(away);
+    let dir = if length > 0.5 {
+        mul(away, 1.0 / length)
+    } else {
+        [0.7, -0.7]
+    };
+    add(mid, mul(dir, 22.0))
 }
 
 fn body_prim(input: &SceneInput, j: usize) -> Prim {

@@ -154,6 +154,15 @@ pub fn ModelView(props: &Props) -> Html {
                 },
                 _ => Vec::new(),
             };
+            // The animated mode's strain energy per spring, as line weights (the energy is
+            // derived once per analysis, and only for a model whose springs it is of).
+            p.weights = match (view.animation, analysis) {
+                (Animation::Mode, Some(_)) => results
+                    .energy()
+                    .and_then(|e| crate::draw::glass::spring_weights(&e, view.mode))
+                    .filter(|w| w.len() == s.model.springs.len()),
+                _ => None,
+            };
             p.scale = display_scale(&p.file, &p.model, &dofs, &p.motion, view.amplitude);
             p.dofs = Some(dofs);
             if p.fitted_document != Some(s.document) {

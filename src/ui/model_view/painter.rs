@@ -40,6 +40,8 @@ pub struct Painter {
     pub phase: f64,
     pub overlay: Overlay,
     pub scene: Scene,
+    /// Each spring's share of the animated mode's strain energy, drawn as its line weight.
+    pub weights: Option<Vec<f64>>,
 }
 
 impl Painter {
@@ -63,6 +65,7 @@ impl Painter {
             phase: 0.0,
             overlay: Overlay::default(),
             scene: Scene::default(),
+            weights: None,
         }
     }
 
@@ -119,6 +122,7 @@ impl Painter {
             size: self.size,
             grid: self.editable,
             handles: self.editable,
+            spring_weights: self.weights.as_deref(),
         };
         self.scene = scene::build(&input);
         let mut shown = self.scene.clone();
@@ -136,6 +140,7 @@ fn overlay_items(overlay: &Overlay, size: [f64; 2], scene: &mut Scene) {
         target: None,
         selected: false,
         handle: None,
+        weight: None,
     };
     for prim in &overlay.draft {
         scene.items.push(item(prim.clone(), Style::Draft));
