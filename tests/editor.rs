@@ -843,6 +843,7 @@ impl Rig {
             grid: true,
             handles: !self.state.present,
             text_px: 12.8,
+            spring_weights: None,
         });
     }
 

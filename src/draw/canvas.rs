@@ -161,6 +161,12 @@ fn look(style: Style) -> Look {
             fill: Some("#0d2236"),
             ..plain
         },
+        Style::ShareLabel => Look {
+            stroke: None,
+            fill: Some("#333"),
+            weight: "600",
+            ..plain
+        },
     }
 }
 
@@ -223,14 +229,9 @@ fn draw_item(
     legibility: Legibility,
 ) -> Result<(), JsValue> {
     let l = look(item.style);
-    ctx.set_line_width(
-        legibility.line
-            * if item.selected {
-                l.width + 1.5
-            } else {
-                l.width
-            },
-    );
+    // A spring's strain-energy weight widens it (the same width hit-testing uses).
+    let width = l.width + item.extra_width();
+    ctx.set_line_width(legibility.line * if item.selected { width + 1.5 } else { width });
     let stroke = if item.selected {
         Some(SELECTED)
     } else {
@@ -316,7 +317,10 @@ fn draw_item(
                 Align::Left => "left",
                 Align::Right => "right",
             });
-            if matches!(item.style, Style::BodyLabel | Style::DraftLabel) {
+            if matches!(
+                item.style,
+                Style::BodyLabel | Style::DraftLabel | Style::ShareLabel
+            ) {
                 // A halo keeps the name readable over springs and outlines.
                 ctx.set_line_width(3.0);
                 ctx.set_stroke_style_str("rgba(255, 255, 255, 0.85)");

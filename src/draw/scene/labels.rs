@@ -21,6 +21,7 @@ pub fn font_px(style: Style, text_px: f64) -> f64 {
     match style {
         Style::BodyLabel => 1.08 * text_px,
         Style::LoadLabel | Style::OutputLabel => 0.92 * text_px,
+        Style::ShareLabel => 0.86 * text_px,
         _ => text_px,
     }
 }
@@ -99,7 +100,7 @@ pub fn place(scene: &mut Scene, text_px: f64, size: [f64; 2]) {
         .filter(|item| matches!(item.style, Style::Load | Style::Output))
         .filter_map(|item| ink_box(&item.prim))
         .collect();
-    for style in [Style::BodyLabel, Style::LoadLabel, Style::OutputLabel] {
+    for style in [Style::BodyLabel, Style::LoadLabel, Style::OutputLabel, Style::ShareLabel] {
         for item in scene.items.iter_mut().filter(|it| it.style == style) {
             place_one(item, text_px, size, &mut taken);
         }

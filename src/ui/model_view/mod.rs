@@ -124,6 +124,20 @@ pub fn ModelView(props: &Props) -> Html {
             let dofs = DofMap::new(&s.model.bodies);
             p.motion = animated_motion(&s, &results, &dofs);
             p.amplitude = s.view.amplitude;
+            // The animated mode's strain energy per spring, as line weights (the energy is
+            // derived once per analysis, and only for a model whose springs it is of).
+            let analysed = results
+                .analysis
+                .as_ref()
+                .as_ref()
+                .is_ok_and(|a| a.assembly.dofs == dofs);
+            p.weights = match s.view.animation {
+                Animation::Mode if analysed => results
+                    .energy()
+                    .and_then(|e| crate::draw::glass::spring_weights(&e, s.view.mode))
+                    .filter(|w| w.len() == s.model.springs.len()),
+                _ => None,
+            };
             p.scale = display_scale(&p.file, &p.model, &dofs, &p.motion, s.view.amplitude);
             p.dofs = Some(dofs);
             let legibility = Legibility::new(font_size(p.canvas.as_ref()), s.large_text);

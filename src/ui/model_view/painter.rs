@@ -47,6 +47,8 @@ pub struct Painter {
     pub phase: f64,
     pub overlay: Overlay,
     pub scene: Scene,
+    /// Each spring's share of the animated mode's strain energy, drawn as its line weight.
+    pub weights: Option<Vec<f64>>,
 }
 
 impl Painter {
@@ -73,6 +75,7 @@ impl Painter {
             phase: 0.0,
             overlay: Overlay::default(),
             scene: Scene::default(),
+            weights: None,
         }
     }
 
@@ -108,6 +111,7 @@ impl Painter {
             grid: false,
             handles: false,
             text_px: self.legibility.text_px,
+            spring_weights: None,
         };
         let view = scene::fit(&input, FIT_MARGIN, key.1);
         self.fitted = view.scale;
@@ -159,6 +163,7 @@ impl Painter {
             grid: self.editable,
             handles: self.editable,
             text_px: self.legibility.text_px,
+            spring_weights: self.weights.as_deref(),
         };
         self.scene = scene::build(&input);
         let mut shown = self.scene.clone();
@@ -176,6 +181,7 @@ fn overlay_items(overlay: &Overlay, size: [f64; 2], scene: &mut Scene) {
         target: None,
         selected: false,
         handle: None,
+        weight: None,
     };
     for prim in &overlay.draft {
         scene.items.push(item(prim.clone(), Style::Draft));
