@@ -2,6 +2,7 @@
 //!
 //! The crate is layered so that dependencies point inward:
 //! - [`model`]: the model file format, its validation and the checked model (std, serde);
+//! - [`sort`]: the one stable sort by a number that every module shares (one copy in the page);
 //! - [`solver`]: assembly of M, K = AᵀGA and C, modes, harmonic and periodic response, damper
 //!   design (nalgebra);
 //! - [`catalog`]: the built-in models, compiled in;
@@ -25,6 +26,7 @@ pub mod export;
 pub mod model;
 pub mod share;
 pub mod solver;
+pub mod sort;
 
 #[cfg(target_arch = "wasm32")]
 pub mod ui;

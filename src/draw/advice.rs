@@ -34,7 +34,7 @@ pub fn raise_mode(model: &Model, energy: &Energy, i: usize) -> Option<String> {
         .take_while(|s| top.share - s.share <= TIE * top.share)
         .map(|s| s.spring)
         .collect();
-    tied.sort_unstable();
+    crate::sort::by_key(&mut tied, |&s| s as f64);
     let tied: Vec<String> = tied
         .iter()
         .map(|&s| format!("“{}”", model.springs[s].id))

@@ -205,7 +205,7 @@ pub fn chart_data(
         .flat_map(|&k| response.values[k].iter().flatten().map(|c| c.norm()))
         .filter(|v| v.is_finite() && *v > 0.0)
         .collect();
-    finite.sort_by(f64::total_cmp);
+    crate::sort::by_key(&mut finite, |&v| v);
     let largest = finite.last().copied().unwrap_or(1.0);
     let median = if finite.is_empty() {
         1.0

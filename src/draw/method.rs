@@ -149,7 +149,7 @@ impl LinkStep {
         // The same sums, in the same order, as the assembly's `LinkRows::add_to`.
         let mut part: Vec<(usize, usize, f64)> = Vec::new();
         let mut dofs = rows.dofs.clone();
-        dofs.sort_unstable();
+        crate::sort::by_key(&mut dofs, |&d| d as f64);
         dofs.dedup();
         for (ka, &ia) in rows.dofs.iter().enumerate() {
             for (kb, &ib) in rows.dofs.iter().enumerate() {
@@ -164,7 +164,7 @@ impl LinkStep {
             }
         }
         part.retain(|e| e.2 != 0.0);
-        part.sort_by_key(|e| (e.0, e.1));
+        crate::sort::by_two_keys(&mut part, |e| e.0 as f64, |e| e.1 as f64);
         LinkStep {
             id: link.id.clone(),
             dofs,
@@ -476,10 +476,7 @@ fn couplings(asm: &Assembly, modes: &Modes, c_hat: &DMatrix<f64>) -> Vec<ModalCo
             });
         }
     }
-    list.sort_by(|a, b| {
-        let key = |c: &ModalCoupling| c.index.unwrap_or(f64::INFINITY);
-        key(b).total_cmp(&key(a))
-    });
+    crate::sort::by_key(&mut list, |c| -c.index.unwrap_or(f64::INFINITY));
     list
 }
 

@@ -206,7 +206,7 @@ pub fn harmonic_markers(model: &Model, f_range: (f64, f64)) -> Vec<HarmonicMarke
             frequency_hz: h.frequency_hz,
         })
         .collect();
-    list.sort_by_key(|m| m.order);
+    crate::sort::by_key(&mut list, |m| f64::from(m.order));
     list.dedup_by_key(|m| m.order);
     list
 }

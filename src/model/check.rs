@@ -826,7 +826,7 @@ impl Checker<'_> {
                     }
                     terms.push((h.order, f));
                 }
-                terms.sort_by_key(|t| t.0);
+                crate::sort::by_key(&mut terms, |t| f64::from(t.0));
                 if !ok {
                     return None;
                 }

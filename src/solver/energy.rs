@@ -254,7 +254,7 @@ impl Energy {
                     .map(|d| d / (2.0 * std::f64::consts::TAU * omega)),
             })
             .collect();
-        list.sort_by(|a, b| b.share.total_cmp(&a.share));
+        crate::sort::by_key(&mut list, |e| -e.share);
         list
     }
 }

@@ -272,7 +272,7 @@ fn natural_modes(asm: &Assembly) -> Result<(Vec<f64>, DMatrix<f64>, usize), Solv
         },
     )?;
     let mut order: Vec<usize> = (0..n).collect();
-    order.sort_by(|&a, &b| eigen.eigenvalues[a].total_cmp(&eigen.eigenvalues[b]));
+    crate::sort::by_key(&mut order, |&a| eigen.eigenvalues[a]);
     let lambda_max = eigen.eigenvalues.iter().fold(0.0f64, |m, &l| m.max(l));
     let lambda_min = eigen
         .eigenvalues
@@ -481,7 +481,7 @@ fn graded_modes(
             .iter()
             .fold(0.0f64, |a, v| a.max(v.abs()))
     };
-    order.sort_by(|&a, &b| row_size(b).total_cmp(&row_size(a)));
+    crate::sort::by_key(&mut order, |&a| -row_size(a));
     // Column-major m × n.
     let mut b = vec![0.0; m * n];
     for (i, &src) in order.iter().enumerate() {
@@ -517,7 +517,7 @@ fn graded_modes(
         m_orthogonalise(mass, &rigid, &mut phi);
         modes.push((sigma2.max(f64::MIN_POSITIVE), phi));
     }
-    modes[r..].sort_by(|a, b| a.0.total_cmp(&b.0));
+    crate::sort::by_key(&mut modes[r..], |m| m.0);
     let lambda = modes.iter().map(|(l, _)| *l).collect();
     let shapes = DMatrix::from_fn(n, n, |i, c| modes[c].1[i]);
     Ok((lambda, shapes, r))
@@ -660,7 +660,7 @@ pub fn describe(asm: &Assembly, modes: &Modes, i: usize) -> String {
     let mut shares: Vec<(f64, usize)> = (0..asm.len())
         .map(|k| (asm.mass[k] * phi[k] * phi[k], k))
         .collect();
-    shares.sort_by(|a, b| b.0.total_cmp(&a.0));
+    crate::sort::by_key(&mut shares, |s| -s.0);
     let words: Vec<String> = shares
         .iter()
         .enumerate()

@@ -99,7 +99,7 @@ pub fn periodic_response(
             "the model has no periodic load (kind \"periodic\"): nothing to analyse".to_owned(),
         ));
     };
-    terms.sort_by_key(|t| t.0);
+    crate::sort::by_key(&mut terms, |t| f64::from(t.0));
 
     let mut static_part = DVector::zeros(n);
     if let Some((_, f0)) = terms.iter().find(|(o, _)| *o == 0) {
@@ -144,11 +144,11 @@ pub fn periodic_response(
         }
     }
 
-    near_resonance.sort_by(|a, b| {
-        (a.order, a.mode_frequency_hz)
-            .partial_cmp(&(b.order, b.mode_frequency_hz))
-            .expect("finite")
-    });
+    crate::sort::by_two_keys(
+        &mut near_resonance,
+        |r| f64::from(r.order),
+        |r| r.mode_frequency_hz,
+    );
     let samples = samples.max(2);
     let period = 1.0 / base_hz;
     let times: Vec<f64> = (0..samples)

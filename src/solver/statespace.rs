@@ -274,7 +274,7 @@ pub fn damped_poles(asm: &Assembly, modes: &Modes) -> Result<DampedPoles, SolveE
             mode: None,
         })
         .collect();
-    oscillating.sort_by(|a, b| a.omega_n.total_cmp(&b.omega_n));
+    crate::sort::by_key(&mut oscillating, |p| p.omega_n);
     let real: Vec<f64> = eigenvalues
         .iter()
         .filter(|l| l.im.abs() <= REAL_TOLERANCE * l.norm())
@@ -304,7 +304,7 @@ pub fn damped_poles(asm: &Assembly, modes: &Modes) -> Result<DampedPoles, SolveE
                 candidates.push((distance, p, i));
             }
         }
-        candidates.sort_by(|a, b| a.0.total_cmp(&b.0));
+        crate::sort::by_key(&mut candidates, |c| c.0);
         let mut pair_used = vec![false; oscillating.len()];
         for (_, p, i) in candidates {
             if pair_used[p] || mode_used[i] {

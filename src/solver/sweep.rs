@@ -97,7 +97,7 @@ pub fn sweep_frequencies(sweep: &Sweep, modes: &Modes, poles: Option<&DampedPole
         }
     }
     freqs.retain(|f| *f >= a && *f <= b && f.is_finite());
-    freqs.sort_by(f64::total_cmp);
+    crate::sort::by_key(&mut freqs, |&f| f);
     freqs.dedup_by(|x, y| (*x - *y).abs() <= 1e-12 * y.abs().max(1e-300));
     freqs
 }
