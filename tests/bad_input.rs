@@ -221,7 +221,7 @@ fn bad_values() {
     );
     rejects(
         &edited(r#""mass": 10.0"#, r#""mass": 1e400"#),
-        "not valid JSON: number out of range",
+        "bodies[0] (\"block\"): mass is out of range: 1e+400 is beyond the largest number",
     );
     rejects(
         &edited(r#""position": [0.0, 0.0]"#, r#""position": [1e9, 0.0]"#),

@@ -8,6 +8,9 @@
 //! Reading goes text → `serde_json::Value` (syntax errors carry line and column) → `ModelFile`
 //! by a small field reader that names the element and field of every problem, so that
 //! `"mass": "abc"` reads as `bodies[0] ("block"): mass must be a number, got the string "abc"`.
+//! The `Value` keeps each number's text (serde_json's `arbitrary_precision`), and the reader
+//! turns it into an `f64` with the standard library's correctly rounded parser: a number
+//! reads back bit for bit, and one beyond f64's range is refused by field.
 //! The format is documented field by field in `docs/model-format.md`.
 
 use serde::Serialize;
@@ -486,6 +489,17 @@ fn describe(value: &Value) -> String {
     }
 }
 
+/// Why `value`, given for `field`, is not an `f64`.
+fn not_a_number(field: &str, value: &Value) -> String {
+    match value {
+        // A parsed number is kept as text; only one beyond f64's range fails to read.
+        Value::Number(n) => {
+            format!("{field} is out of range: {n} is beyond the largest number (about 1.8e308)")
+        }
+        other => format!("{field} must be a number, got {}", describe(other)),
+    }
+}
+
 /// A value as short JSON text (strings longer than 40 characters are cut).
 pub(crate) fn compact(value: &Value) -> String {
     let text = value.to_string();
@@ -547,7 +561,7 @@ impl<'m, 'i> Obj<'m, 'i> {
         match value.as_f64() {
             Some(x) => Some(x),
             None => {
-                let message = format!("{field} must be a number, got {}", describe(value));
+                let message = not_a_number(field, value);
                 self.problem(field, message);
                 None
             }
@@ -1070,10 +1084,7 @@ fn read_harmonic(m: &Map<String, Value>, field: &str, o: &mut Obj<'_, '_>) -> Op
             Some(v) => match v.as_f64() {
                 Some(x) => Ok(Some(x)),
                 None => {
-                    o.problem(
-                        field,
-                        format!("{field}.{name} must be a number, got {}", describe(v)),
-                    );
+                    o.problem(field, not_a_number(&format!("{field}.{name}"), v));
                     Err(())
                 }
             },
