@@ -9,7 +9,8 @@ use std::ops::Range;
 use nalgebra::DMatrix;
 
 use super::format::{eng, sig};
-use super::method::{EntrySource, LinkStep, MethodSteps, ModalAmplitude, Scale, Table, ascending};
+use super::method::{EntrySource, LinkStep, MethodSteps, ModalAmplitude, Scale, Table};
+use crate::sort::ascending;
 use crate::model::{Axis, Model};
 use crate::solver::{Energy, Modes, Uncoupled};
 

@@ -485,29 +485,8 @@ fn couplings(asm: &Assembly, modes: &Modes, c_hat: &DMatrix<f64>) -> Vec<ModalCo
             });
         }
     }
-    let keys: Vec<f64> = list
-        .iter()
-        .map(|c| -c.index.unwrap_or(f64::INFINITY))
-        .collect();
-    ascending(&keys).into_iter().map(|k| list[k]).collect()
-}
-
-/// The indices of `keys` in ascending order, equal keys in index order (a stable sort). It
-/// sorts through the page's one sort of `f64`: every other sort the page instantiates costs
-/// it kilobytes.
-pub fn ascending(keys: &[f64]) -> Vec<usize> {
-    let mut sorted = keys.to_vec();
-    sorted.sort_by(f64::total_cmp);
-    let mut order = vec![usize::MAX; keys.len()];
-    for (k, key) in keys.iter().enumerate() {
-        // The first free slot among the equal keys: equal keys keep their order.
-        let mut at = sorted.partition_point(|v| v.total_cmp(key).is_lt());
-        while order[at] != usize::MAX {
-            at += 1;
-        }
-        order[at] = k;
-    }
-    order
+    crate::sort::by_key(&mut list, |c| -c.index.unwrap_or(f64::INFINITY));
+    list
 }
 
 /// Step 6 for one mode at one frequency.
