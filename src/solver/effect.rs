@@ -402,7 +402,7 @@ impl<'a> Effect<'a> {
             }
         }
         marks.retain(|f| f.is_finite() && *f > 0.0);
-        marks.sort_by(f64::total_cmp);
+        crate::sort::by_key(&mut marks, |f| *f);
         marks.dedup();
         marks
     }
