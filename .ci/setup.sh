@@ -10,6 +10,7 @@ TRUNK_VERSION=0.21.14                              # 0.22.x needs a newer rustc 
 BINARYEN_VERSION=132.0.0                           # npm wasm-opt; Debian's 108 cannot read our wasm
 PLAYWRIGHT_VERSION=1.66.0                          # playwright-core downloads no browser
 JSQR_VERSION=1.4.0                                 # reads the page's QR code back in the browser tests
+AXE_VERSION=4.14.1                                 # the accessibility audit in the browser tests
 NUMPY_VERSION=2.4.6                                # PyPI, in a venv: runs the exported NumPy script
 export PATH="$TOOLS/bin:$TOOLS/npm/node_modules/.bin:$HOME/.cargo/bin:$PATH"
 t() { local s=$SECONDS; "$@"; echo "[setup] $* : $((SECONDS - s))s" >&2; }
@@ -41,10 +42,10 @@ if [ "$(ver trunk --version)" != "trunk $TRUNK_VERSION" ]; then
 fi
 npm_ver() { node -p "require('$TOOLS/npm/node_modules/$1/package.json').version" 2>/dev/null || true; }
 if [ "$(npm_ver binaryen)" != "$BINARYEN_VERSION" ] || [ "$(npm_ver playwright-core)" != "$PLAYWRIGHT_VERSION" ] \
-   || [ "$(npm_ver jsqr)" != "$JSQR_VERSION" ]; then
+   || [ "$(npm_ver jsqr)" != "$JSQR_VERSION" ] || [ "$(npm_ver axe-core)" != "$AXE_VERSION" ]; then
   mkdir -p "$TOOLS/npm"
   t npm install --prefix "$TOOLS/npm" --no-audit --no-fund --no-save \
-    "binaryen@$BINARYEN_VERSION" "playwright-core@$PLAYWRIGHT_VERSION" "jsqr@$JSQR_VERSION"
+    "binaryen@$BINARYEN_VERSION" "playwright-core@$PLAYWRIGHT_VERSION" "jsqr@$JSQR_VERSION" "axe-core@$AXE_VERSION"
 fi
 # A Python with NumPy from PyPI, for the test that runs the exported NumPy script.
 py_ver() { "$TOOLS/python/bin/python" -c 'import numpy; print(numpy.__version__)' 2>/dev/null || true; }

@@ -111,7 +111,8 @@ test("choosing a spring highlights its rows of A and G and its entries of K; an 
     const g = await page.$$eval("#method-G tbody tr.hl td", (c) => c.map((x) => Number(x.dataset.value)));
     assert.deepEqual(g, expected.G.slice(3 * s, 3 * s + 3));
     // The keyboard stays on the button that was pressed.
-    assert.equal(await page.evaluate(() => document.activeElement?.dataset.spring), String(s));
+    // (The focus is put back once the new text is in: wait for it, do not race it.)
+    await page.waitForFunction((s) => document.activeElement?.dataset.spring === s, String(s), { timeout: 5000 });
   }
   // The damper's coil, clicked in the model view, is chosen here too.
   await page.locator("#model-canvas").scrollIntoViewIfNeeded();

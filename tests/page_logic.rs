@@ -524,8 +524,9 @@ fn chart_data_has_curves_markers_and_clips_undamped_peaks() {
     let d = chart_data(&r, &probes, &[], &a.modes, true, 3.0);
     assert_eq!(d.curves.len(), 2);
     assert_eq!(d.markers.len(), 2);
-    let clip = d.clip.expect("undamped peaks are clipped");
-    assert!(d.unbounded, "the point on the pole is unbounded");
+    assert_eq!(d.panels.len(), 1, "translations only: one amplitude panel");
+    let clip = d.panels[0].clip.expect("undamped peaks are clipped");
+    assert!(d.panels[0].unbounded, "the point on the pole is unbounded");
     for c in &d.curves {
         assert!(
             c.points
@@ -538,13 +539,13 @@ fn chart_data_has_curves_markers_and_clips_undamped_peaks() {
         );
     }
     assert!(
-        d.y_range.0 > 0.0 && d.y_range.1 > clip,
+        d.panels[0].y_range.0 > 0.0 && d.panels[0].y_range.1 > clip,
         "a log axis above zero, with the clip inside"
     );
     let hidden = chart_data(&r, &probes, &[0], &a.modes, false, 3.0);
     assert_eq!(hidden.curves.len(), 1);
     assert_eq!(hidden.curves[0].index, 1);
-    assert_eq!(hidden.y_range.0, 0.0);
+    assert_eq!(hidden.panels[0].y_range.0, 0.0);
     // A damped model is not clipped.
     let (_, m2) = damperlab::catalog::load("paper-block-damper").unwrap();
     let a2 = Analysis::new(&m2).unwrap();
@@ -556,7 +557,7 @@ fn chart_data_has_curves_markers_and_clips_undamped_peaks() {
         Method::Auto,
     );
     assert!(
-        chart_data(&r2, &p2, &[], &a2.modes, true, 6.0)
+        chart_data(&r2, &p2, &[], &a2.modes, true, 6.0).panels[0]
             .clip
             .is_none()
     );
@@ -580,8 +581,33 @@ fn numbers_with_units() {
     assert_eq!(with_unit(1.278e-4, "m"), "127.8 µm");
     assert_eq!(with_unit(2.5, "m/s²"), "2.5 m/s²");
     assert_eq!(with_unit(0.0021, "m/s"), "2.1 mm/s");
-    assert_eq!(with_unit(0.5, "rad"), "0.5 rad");
-    assert_eq!(with_unit(3.0e-9, "rad"), "3e-9 rad");
+    assert_eq!(with_unit(0.5, "rad"), "500 mrad");
+    assert_eq!(with_unit(3.0e-9, "rad"), "3 nrad");
+    assert_eq!(
+        with_unit(9.99996e-4, "m"),
+        "1 mm",
+        "rounded up to the next prefix"
+    );
+    assert_eq!(with_unit(2.5e6, "N/m"), "2.5 MN/m");
+    assert_eq!(with_unit(1e12, "N/m"), "1000 GN/m");
+    assert_eq!(
+        with_unit(0.1083, "kg·m²"),
+        "0.1083 kg·m²",
+        "no prefix on the kilogram"
+    );
+    assert_eq!(with_unit(1e-3, "kg"), "0.001 kg");
+    assert_eq!(
+        with_unit(1500.0, "m"),
+        "1500 m",
+        "no kilometres for a machine"
+    );
+    assert_eq!(with_unit(-2e-5, "m"), "-20 µm");
+    assert_eq!(with_unit(0.0, "m"), "0 m");
+    assert_eq!(
+        with_unit(1e-20, "m"),
+        "1e-20 m",
+        "below the prefixes: plain"
+    );
     assert_eq!(sig(5.99741779, 4), "5.997");
     assert_eq!(sig(9.39957992, 4), "9.4");
     assert_eq!(sig(1234567.0, 4), "1.235e6");
@@ -613,8 +639,15 @@ fn labels_never_overprint_and_the_fit_shows_everything() {
     for entry in damperlab::catalog::MODELS {
         let (file, model) = damperlab::catalog::load(entry.slug).unwrap();
         let probes = chart_probes(&model);
-        for (size, text_px) in [([390.0, 400.0], 12.8), ([350.0, 300.0], 20.0), ([800.0, 500.0], 12.8)] {
-            let placeholder = ViewTransform { scale: 1.0, origin: [0.0, 0.0] };
+        for (size, text_px) in [
+            ([390.0, 400.0], 12.8),
+            ([350.0, 300.0], 20.0),
+            ([800.0, 500.0], 12.8),
+        ] {
+            let placeholder = ViewTransform {
+                scale: 1.0,
+                origin: [0.0, 0.0],
+            };
             let input = SceneInput {
                 file: &file,
                 model: &model,
@@ -630,7 +663,10 @@ fn labels_never_overprint_and_the_fit_shows_everything() {
             };
             let reach = damperlab::draw::motion::excursion(&file, &model, 1.0);
             let view = scene::fit(&input, 20.0, reach);
-            let s = scene::build(&SceneInput { view: &view, ..input });
+            let s = scene::build(&SceneInput {
+                view: &view,
+                ..input
+            });
             let what = format!("{} at {size:?}, {text_px} px", entry.slug);
             // Inside the view, with the excursion: the model's outline grown by it is inside.
             let ink = scene::extent(&s).unwrap();
@@ -642,19 +678,32 @@ fn labels_never_overprint_and_the_fit_shows_everything() {
             let lo = view.to_screen([b.min[0] - reach, b.max[1] + reach]);
             let hi = view.to_screen([b.max[0] + reach, b.min[1] - reach]);
             assert!(
-                lo[0] >= -1e-6 && lo[1] >= -1e-6 && hi[0] <= size[0] + 1e-6 && hi[1] <= size[1] + 1e-6,
+                lo[0] >= -1e-6
+                    && lo[1] >= -1e-6
+                    && hi[0] <= size[0] + 1e-6
+                    && hi[1] <= size[1] + 1e-6,
                 "{what}: the motion leaves the view"
             );
             // The model is not shrunk to a dot to make room.
-            assert!(hi[0] - lo[0] > size[0] / 4.0 || hi[1] - lo[1] > size[1] / 4.0, "{what}: tiny");
+            assert!(
+                hi[0] - lo[0] > size[0] / 4.0 || hi[1] - lo[1] > size[1] / 4.0,
+                "{what}: tiny"
+            );
             let labels: Vec<(Rect, String, Style)> = s
                 .items
                 .iter()
                 .filter_map(|i| match &i.prim {
                     Prim::Text { at, text, align }
-                        if matches!(i.style, Style::BodyLabel | Style::LoadLabel | Style::OutputLabel) =>
+                        if matches!(
+                            i.style,
+                            Style::BodyLabel | Style::LoadLabel | Style::OutputLabel
+                        ) =>
                     {
-                        Some((text_box(*at, text, *align, font_px(i.style, text_px)), text.clone(), i.style))
+                        Some((
+                            text_box(*at, text, *align, font_px(i.style, text_px)),
+                            text.clone(),
+                            i.style,
+                        ))
                     }
                     _ => None,
                 })
@@ -677,11 +726,15 @@ fn labels_never_overprint_and_the_fit_shows_everything() {
             for (r, text, _) in &labels {
                 for m in &markers {
                     let cross = [m[0] - 7.0, m[1] - 7.0, m[0] + 7.0, m[1] + 7.0];
-                    assert!(!overlap(r, &cross), "{what}: \"{text}\" is drawn on an output marker");
+                    assert!(
+                        !overlap(r, &cross),
+                        "{what}: \"{text}\" is drawn on an output marker"
+                    );
                 }
             }
         }
     }
+}
 
 /// The model view's strain-energy weights: each spring drawn with its share of the mode's
 /// strain energy, the larger shares written beside it, and hit-testing as wide as the line.
@@ -740,6 +793,7 @@ fn springs_are_drawn_by_their_strain_energy_and_hit_as_drawn() {
             handle: None,
             weight,
         }],
+        text_px: 12.8,
     };
     let beside = [50.0, scene::HIT_TOLERANCE + 2.0];
     assert_eq!(scene::hit(&line(None), beside, scene::HIT_TOLERANCE), None);
@@ -749,4 +803,178 @@ fn springs_are_drawn_by_their_strain_energy_and_hit_as_drawn() {
     );
     assert_eq!(line(Some(1.0)).items[0].extra_width(), scene::WEIGHT_PX);
     assert_eq!(line(Some(0.0)).items[0].extra_width(), 0.0);
+}
+
+/// Metres and radians never share an axis: the car's bumper (m) and pitch (rad) are on two
+/// panels, each with its own unit and range, and hiding the rotation leaves one panel.
+#[wasm_bindgen_test(unsupported = test)]
+fn rotations_get_their_own_panel() {
+    let (_, model) = damperlab::catalog::load("car-bounce-pitch").unwrap();
+    let a = Analysis::new(&model).unwrap();
+    let probes = chart_probes(&model);
+    assert_eq!(
+        probes
+            .iter()
+            .filter(|p| p.axis == damperlab::model::Axis::Rz)
+            .count(),
+        1
+    );
+    let rows = a.assembly.probe_matrix(&model, &probes);
+    let r = a.sweep(&model, Some(&rows), Quantity::Displacement, Method::Auto);
+    let d = chart_data(&r, &probes, &[], &a.modes, true, 1.0);
+    assert_eq!(d.panels.len(), 2);
+    assert!(!d.panels[0].rotation && d.panels[1].rotation);
+    assert_eq!((d.panels[0].unit, d.panels[1].unit), ("m", "rad"));
+    assert!(d.panels[0].y_label.ends_with("(m)") && d.panels[1].y_label.ends_with("(rad)"));
+    for c in &d.curves {
+        let on = &d.panels[c.panel];
+        assert_eq!(
+            on.rotation,
+            probes[c.index].axis == damperlab::model::Axis::Rz,
+            "{}",
+            c.label
+        );
+        // Every point inside its own panel's range.
+        assert!(
+            c.points.iter().all(|p| p.amplitude <= on.y_range.1),
+            "{}",
+            c.label
+        );
+    }
+    let pitch = probes
+        .iter()
+        .position(|p| p.axis == damperlab::model::Axis::Rz)
+        .unwrap();
+    let only = chart_data(&r, &probes, &[pitch], &a.modes, true, 1.0);
+    assert_eq!(only.panels.len(), 1);
+    assert!(!only.panels[0].rotation);
+    assert!(only.curves.iter().all(|c| c.panel == 0));
+}
+
+/// Outputs are named for people, with the motion they read; a model's own label is kept.
+#[wasm_bindgen_test(unsupported = test)]
+fn outputs_have_readable_names() {
+    use damperlab::draw::chart_data::output_name;
+    let (_, car) = damperlab::catalog::load("car-bounce-pitch").unwrap();
+    let names: Vec<String> = chart_probes(&car)
+        .iter()
+        .map(|p| output_name(&car, p))
+        .collect();
+    assert_eq!(
+        names,
+        ["front bumper — vertical (y)", "pitch — rotation (rz)"]
+    );
+    let (_, block) = damperlab::catalog::load("paper-block").unwrap();
+    for p in chart_probes(&block) {
+        let name = output_name(&block, &p);
+        assert!(!name.contains('@') && !name.contains(':'), "{name}");
+        assert!(name.starts_with("block"), "{name}");
+    }
+    let (_, sdof) = damperlab::catalog::load("sdof").unwrap();
+    assert_eq!(
+        output_name(&sdof, &chart_probes(&sdof)[0]),
+        "mass — vertical (y)"
+    );
+}
+
+/// A marked natural frequency says on hover whether the shown outputs have its peak: on the
+/// car, a mode is a mix of bounce and pitch and both outputs peak at both; an output at the
+/// node of a mode has no peak there and the note says why.
+#[wasm_bindgen_test(unsupported = test)]
+fn a_natural_frequency_without_a_peak_is_explained() {
+    use damperlab::draw::chart_data::{has_peak_near, marker_note};
+    let (_, model) = damperlab::catalog::load("two-dof-absorber").unwrap();
+    let a = Analysis::new(&model).unwrap();
+    let probes = chart_probes(&model);
+    let rows = a.assembly.probe_matrix(&model, &probes);
+    let r = a.sweep(&model, Some(&rows), Quantity::Displacement, Method::Auto);
+    let d = chart_data(&r, &probes, &[], &a.modes, true, 1.0);
+    for &(mode, f) in &d.markers {
+        assert!(has_peak_near(&d, f), "mode {mode}");
+        assert!(marker_note(&d, mode, f).contains("the peak of its resonance"));
+    }
+    // A flat response has no peak anywhere: the note says the mode hardly moves the outputs.
+    let mut flat = d.clone();
+    for c in &mut flat.curves {
+        for p in &mut c.points {
+            p.amplitude = 1.0;
+            p.clipped = false;
+        }
+    }
+    let (mode, f) = flat.markers[0];
+    assert!(!has_peak_near(&flat, f));
+    let note = marker_note(&flat, mode, f);
+    assert!(
+        note.starts_with(&format!("Mode {mode} at ")) && note.contains("hardly moves them"),
+        "{note}"
+    );
+}
+
+/// A mount off its body is found (and only then): every built-in model has its mounts on
+/// their bodies; moving a bushing 0.5 m off the block is pointed out, with the nearest point
+/// of the outline.
+#[wasm_bindgen_test(unsupported = test)]
+fn a_mount_off_its_body_is_pointed_out() {
+    use damperlab::draw::advice::{detached_mounts, detached_note};
+    for entry in damperlab::catalog::MODELS {
+        let (file, _) = damperlab::catalog::load(entry.slug).unwrap();
+        assert_eq!(detached_mounts(&file), Vec::new(), "{}", entry.slug);
+        assert_eq!(detached_note(&file), None, "{}", entry.slug);
+    }
+    let (mut file, _) = damperlab::catalog::load("paper-block").unwrap();
+    let i = file
+        .springs
+        .iter()
+        .position(|s| s.kind == damperlab::model::LinkKind::Bushing && s.to == "block")
+        .expect("a bushing under the block");
+    let b = file
+        .bodies
+        .iter()
+        .find(|b| b.id == "block")
+        .unwrap()
+        .clone();
+    let Some(damperlab::model::Shape::Rect([w, _])) = b.shape else {
+        panic!("a rectangle")
+    };
+    let at = file.springs[i].at.unwrap();
+    file.springs[i].at = Some([b.position[0] + 0.5 * w + 0.5, at[1]]);
+    let found = detached_mounts(&file);
+    assert_eq!(found.len(), 1, "{found:?}");
+    assert_eq!(found[0].link, file.springs[i].id);
+    assert!((found[0].nearest[0] - (b.position[0] + 0.5 * w)).abs() < 1e-12);
+    let note = detached_note(&file).unwrap();
+    assert!(
+        note.contains(&file.springs[i].id) && note.contains("0.5 m off its outline"),
+        "{note}"
+    );
+}
+
+/// A description's "6.00 Hz" beside a table's 5.997 Hz gets a word on why; figures that agree
+/// to four digits, and numbers far from any mode, get none.
+#[wasm_bindgen_test(unsupported = test)]
+fn a_rounded_frequency_in_the_description_is_explained() {
+    use damperlab::draw::advice::description_note;
+    let note = description_note(
+        "A damper tuned to 6.00 Hz on a 3 kg block.",
+        &[3.254, 5.997],
+    )
+    .unwrap();
+    assert!(note.contains("“6.00 Hz” is mode 2's 5.997 Hz"), "{note}");
+    assert_eq!(description_note("f = 3.183 Hz exactly.", &[3.18310]), None);
+    assert_eq!(
+        description_note("Driven at 50 Hz, far above.", &[3.2, 5.9]),
+        None
+    );
+    assert_eq!(description_note("No figures at all.", &[1.0]), None);
+    // Every built-in model: the note, if any, names a mode the model has.
+    for entry in damperlab::catalog::MODELS {
+        let (file, model) = damperlab::catalog::load(entry.slug).unwrap();
+        let a = Analysis::new(&model).unwrap();
+        let f: Vec<f64> = (0..a.modes.len())
+            .map(|i| a.modes.frequency_hz(i))
+            .collect();
+        if let Some(n) = description_note(file.description.as_deref().unwrap_or(""), &f) {
+            assert!(n.contains("mode "), "{}: {n}", entry.slug);
+        }
+    }
 }

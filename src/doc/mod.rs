@@ -216,6 +216,9 @@ pub struct AppState {
     /// Large text and thick lines for the back of a lecture hall (a preference of the device,
     /// kept when another model opens).
     pub large_text: bool,
+    /// The student's edited model that they last left for another (the page keeps it in the
+    /// browser's storage and offers it back).
+    pub kept: Option<Rc<(ModelFile, Source)>>,
 }
 
 /// Everything that can happen to the state.
@@ -342,6 +345,7 @@ impl AppState {
             baseline: None,
             embed: false,
             large_text: false,
+            kept: None,
         }
     }
 
@@ -373,12 +377,19 @@ impl AppState {
     /// `opened`, saying that the student's edited model is kept when they had one.
     fn switched(&self, mut opened: AppState) -> AppState {
         if self.is_own() {
-            let name = self.file.name.clone().unwrap_or_else(|| "your model".to_owned());
+            let name = self
+                .file
+                .name
+                .clone()
+                .unwrap_or_else(|| "your model".to_owned());
             opened.notice = Some(Notice {
                 text: format!("Your model “{name}” is kept in this browser."),
                 error: false,
                 offers: vec![Offer::BackToKept],
             });
+            opened.kept = Some(Rc::new(((*self.file).clone(), self.source.clone())));
+        } else {
+            opened.kept = self.kept.clone();
         }
         opened
     }

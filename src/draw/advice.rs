@@ -2,10 +2,10 @@
 //! model with no body yet, or bodies nothing holds, is a normal state of the editor, and the
 //! results panel says what to add instead of showing an error), and which spring moves which
 //! frequency, worded from the energy per mode and the sizing estimates
-//! ([`crate::solver::energy`]). Modes are numbered from 1.
+//! ([`crate::solver::energy`]), and which mount sits off its body. Modes are numbered from 1.
 
 use super::format::sig;
-use crate::model::{Axis, Model};
+use crate::model::{Axis, LinkKind, Model, ModelFile, Shape};
 use crate::solver::{Analysis, Energy, Uncoupled};
 
 /// Springs whose shares agree to this fraction of the largest are named together (the two
@@ -142,4 +142,162 @@ pub fn missing(model: &Model, analysis: &Analysis) -> Option<String> {
         list.join(" and "),
         if free.len() == 1 { "it is" } else { "they are" },
     ))
+}
+
+/// A spring's or dashpot's point that lies off the body it acts on: the body then acts through
+/// an invisible rigid arm, which a student rarely means.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Detached {
+    /// The spring's or dashpot's id.
+    pub link: String,
+    /// The body's index in the file and its id.
+    pub body: usize,
+    pub body_id: String,
+    /// The point (m) and the nearest point of the body's outline (m).
+    pub point: [f64; 2],
+    pub nearest: [f64; 2],
+}
+
+/// A point counts as off its body when it is further outside the outline than this share of
+/// the body's larger size (points on the edge, as the editor snaps them, are on it).
+const DETACHED: f64 = 0.05;
+
+/// The springs' and dashpots' points that lie off their bodies' outlines (bodies without an
+/// outline are points and are not checked).
+pub fn detached_mounts(file: &ModelFile) -> Vec<Detached> {
+    let mut out = Vec::new();
+    let mut check = |link: &str, body_id: &str, point: Option<[f64; 2]>| {
+        let Some(point) = point else { return };
+        let Some(j) = file.bodies.iter().position(|b| b.id == body_id) else {
+            return;
+        };
+        let b = &file.bodies[j];
+        let c = b.position;
+        let (nearest, size) = match b.shape {
+            Some(Shape::Rect([w, h])) => (
+                [
+                    point[0].clamp(c[0] - 0.5 * w, c[0] + 0.5 * w),
+                    point[1].clamp(c[1] - 0.5 * h, c[1] + 0.5 * h),
+                ],
+                w.max(h),
+            ),
+            Some(Shape::Circle(r)) => {
+                let d = [point[0] - c[0], point[1] - c[1]];
+                let n = d[0].hypot(d[1]);
+                let nearest = if n <= r {
+                    point
+                } else {
+                    [c[0] + d[0] * r / n, c[1] + d[1] * r / n]
+                };
+                (nearest, 2.0 * r)
+            }
+            None => return,
+        };
+        let gap = (point[0] - nearest[0]).hypot(point[1] - nearest[1]);
+        if gap > DETACHED * size {
+            out.push(Detached {
+                link: link.to_owned(),
+                body: j,
+                body_id: body_id.to_owned(),
+                point,
+                nearest,
+            });
+        }
+    };
+    let links = file
+        .springs
+        .iter()
+        .map(|s| (&s.id, s.kind, &s.from, &s.to, s.at, s.from_at, s.to_at))
+        .chain(
+            file.dashpots
+                .iter()
+                .map(|d| (&d.id, d.kind, &d.from, &d.to, d.at, d.from_at, d.to_at)),
+        );
+    for (id, kind, from, to, at, from_at, to_at) in links {
+        match kind {
+            LinkKind::Bushing => {
+                check(id, from, at);
+                check(id, to, at);
+            }
+            LinkKind::Coil => {
+                check(id, from, from_at);
+                check(id, to, to_at);
+            }
+        }
+    }
+    out
+}
+
+/// "The bushing “left” acts on “block” at (0.9, 0) m, 0.4 m off its outline: …", or `None`.
+pub fn detached_note(file: &ModelFile) -> Option<String> {
+    let found = detached_mounts(file);
+    let first = found.first()?;
+    let gap = (first.point[0] - first.nearest[0]).hypot(first.point[1] - first.nearest[1]);
+    let more = match found.len() {
+        1 => String::new(),
+        n => format!(
+            " ({} more such point{})",
+            n - 1,
+            if n == 2 { "" } else { "s" }
+        ),
+    };
+    Some(format!(
+        "“{}” acts on “{}” at ({}, {}) m, {} m off its outline{more}: the body is held through an invisible rigid arm there. Drag the point onto the body if that is not what you mean (dashed on the view).",
+        first.link,
+        first.body_id,
+        sig(first.point[0], 4),
+        sig(first.point[1], 4),
+        sig(gap, 3),
+    ))
+}
+
+/// A word on a description's frequencies that the table shows differently: "6.00 Hz" written
+/// where the model's mode 2 is at 5.997 Hz (a rounded figure, or one of the model as first
+/// written). Only numbers within 3 % of a natural frequency are taken for one; `None` when
+/// every such figure agrees with the table to its four digits.
+pub fn description_note(description: &str, natural_hz: &[f64]) -> Option<String> {
+    let mut notes = Vec::new();
+    let text: Vec<char> = description.chars().collect();
+    let mut i = 0;
+    while i < text.len() {
+        if !text[i].is_ascii_digit()
+            || (i > 0 && (text[i - 1].is_ascii_digit() || text[i - 1] == '.'))
+        {
+            i += 1;
+            continue;
+        }
+        let start = i;
+        while i < text.len() && (text[i].is_ascii_digit() || text[i] == '.') {
+            i += 1;
+        }
+        let written: String = text[start..i].iter().collect();
+        let rest: String = text[i..].iter().take(4).collect();
+        if !rest.trim_start().starts_with("Hz") {
+            continue;
+        }
+        let Ok(x) = written.trim_end_matches('.').parse::<f64>() else {
+            continue;
+        };
+        let nearest = natural_hz
+            .iter()
+            .enumerate()
+            .filter(|(_, f)| f.is_finite() && **f > 0.0)
+            .min_by(|a, b| (a.1 - x).abs().total_cmp(&(b.1 - x).abs()));
+        if let Some((k, &f)) = nearest {
+            let close = (x - f).abs() <= 0.03 * f;
+            if close && sig(x, 4) != sig(f, 4) {
+                notes.push(format!(
+                    "“{written} Hz” is mode {}'s {} Hz",
+                    k + 1,
+                    sig(f, 4)
+                ));
+            }
+        }
+    }
+    (!notes.is_empty()).then(|| {
+        format!(
+            "The description's figures are rounded (or of the model as first written): {}, as the table shows.",
+            notes.join("; ")
+        )
+    })
 }

@@ -161,6 +161,12 @@ fn look(style: Style) -> Look {
             fill: Some("#0d2236"),
             ..plain
         },
+        Style::Leader => Look {
+            stroke: Some("#b3261e"),
+            width: 1.4,
+            dash: &[3.0, 3.0],
+            ..plain
+        },
         Style::ShareLabel => Look {
             stroke: None,
             fill: Some("#333"),

@@ -1,4 +1,5 @@
-//! Draws [`ChartData`] on a canvas with plotters: amplitude (log or linear) above, phase below,
+//! Draws [`ChartData`] on a canvas with plotters: amplitude (log or linear) above, on one panel
+//! for translations and one for rotations when both are shown, phase below,
 //! a shared frequency axis, dashed markers at the natural frequencies, dotted ones at a periodic
 //! load's harmonic frequencies, the excitation-frequency cursor, and a mark on every clipped
 //! point. Curves differ by dash as well as colour.
@@ -9,6 +10,7 @@ use plotters::series::DashedLineSeries;
 use plotters_canvas::CanvasBackend;
 use web_sys::HtmlCanvasElement;
 
+use super::canvas::Legibility;
 use super::chart_data::{ChartData, ChartGeometry, Curve, Role};
 use super::format::with_unit;
 
@@ -21,17 +23,21 @@ pub(crate) fn colour(index: usize) -> RGBColor {
     RGBColor(r, g, b)
 }
 
-/// Draws the chart; `dpr` is the canvas backing store's pixels per CSS pixel.
+/// Draws the chart; `dpr` is the canvas backing store's pixels per CSS pixel, `legibility`
+/// the page's text size and line weight (larger for the back of a lecture hall).
 pub fn draw(
     canvas: &HtmlCanvasElement,
     data: &ChartData,
     dpr: f64,
+    legibility: Legibility,
 ) -> Result<ChartGeometry, String> {
     let backend = CanvasBackend::with_canvas_object(canvas.clone())
         .ok_or("the chart canvas has no 2-D context")?;
     let root = backend.into_drawing_area();
     root.fill(&WHITE).map_err(|e| e.to_string())?;
     let px = |v: f64| (v * dpr).round() as i32;
+    let line = |v: f64| ((v * legibility.line * dpr).round() as u32).max(1);
+    let text_px = legibility.text_px;
     // The family named, not parsed from a string: plotters lower-cases a family string,
     // which links Unicode's case tables (17 KB) into the page.
     let font = |size: f64| {
@@ -41,145 +47,199 @@ pub fn draw(
             FontStyle::Normal,
         )
     };
+    let (tick, caption) = (font(text_px), font(1.05 * text_px));
+    // Room for the amplitude ticks ("127.8 µm").
+    let y_area = px(4.4 * text_px + 8.0);
     let (_, height) = root.dim_in_pixel();
-    let (upper, lower) = root.split_vertically(((height as f64) * 0.64) as i32);
+    // Amplitude panels above (translations, then rotations), the phase below.
+    let n = data.panels.len().max(1);
+    let phase_share = if n > 1 { 0.3 } else { 0.34 };
+    let amp_height = (height as f64 * (1.0 - phase_share)) as i32;
+    let (upper, lower) = root.split_vertically(amp_height);
+    let areas = if n > 1 {
+        let (a, b) = upper.split_vertically((amp_height as f64 * 0.55) as i32);
+        vec![a, b]
+    } else {
+        vec![upper]
+    };
     let (f0, f1) = data.f_range;
     let log = data.log;
-    let to_y = |a: f64| {
-        if log {
-            a.max(data.y_range.0).log10()
-        } else {
-            a
-        }
-    };
-    let (y0, y1) = (to_y(data.y_range.0), to_y(data.y_range.1));
-
-    let mut amp = ChartBuilder::on(&upper)
-        .margin_top(px(10.0))
-        .margin_right(px(16.0))
-        .margin_left(px(6.0))
-        .x_label_area_size(px(4.0))
-        .y_label_area_size(px(74.0))
-        .build_cartesian_2d(f0..f1, y0..y1)
-        .map_err(|e| e.to_string())?;
-    let unit = data.curves.first().map(|c| c.unit).unwrap_or("m");
-    let y_format = |v: &f64| -> String {
-        if log {
-            let rounded = v.round();
-            if (v - rounded).abs() < 1e-6 {
-                with_unit(10f64.powf(rounded), unit)
-            } else {
-                String::new()
-            }
-        } else {
-            with_unit(*v, unit)
-        }
-    };
-    let decades = ((y1 - y0).ceil() as usize).clamp(2, 12);
-    amp.configure_mesh()
-        .x_labels(0)
-        .y_labels(if log { decades + 1 } else { 6 })
-        .y_label_formatter(&y_format)
-        .y_desc(data.y_label.as_str())
-        .axis_desc_style(font(12.0))
-        .label_style(font(11.0))
-        .light_line_style(RGBColor(236, 236, 236))
-        .bold_line_style(RGBColor(215, 215, 215))
-        .draw()
-        .map_err(|e| e.to_string())?;
-    for &(mode, f) in &data.markers {
-        let style = ShapeStyle {
-            color: RGBColor(120, 120, 120).to_rgba(),
-            filled: false,
-            stroke_width: px(1.0) as u32,
-        };
-        amp.draw_series(DashedLineSeries::new(
-            vec![(f, y0), (f, y1)],
-            px(4.0),
-            px(4.0),
-            style,
-        ))
-        .map_err(|e| e.to_string())?;
-        amp.draw_series(std::iter::once(Text::new(
-            format!("f{mode}"),
-            (f, y1),
-            font(11.0).color(&RGBColor(90, 90, 90)),
-        )))
-        .map_err(|e| e.to_string())?;
-    }
-    // The periodic load's harmonic frequencies, dotted in the loads' colour, labelled `n×` at
-    // the foot (the curves are the response to the harmonic loads; these mark where the
-    // periodic load drives).
-    for m in &data.harmonic_markers {
-        let purple = RGBColor(142, 42, 107);
-        let style = ShapeStyle {
-            color: purple.mix(0.8),
-            filled: false,
-            stroke_width: px(1.5) as u32,
-        };
-        amp.draw_series(DashedLineSeries::new(
-            vec![(m.frequency_hz, y0), (m.frequency_hz, y1)],
-            px(2.0),
-            px(3.0),
-            style,
-        ))
-        .map_err(|e| e.to_string())?;
-        amp.draw_series(std::iter::once(Text::new(
-            format!("{}×", m.order),
-            (m.frequency_hz, y0 + 0.1 * (y1 - y0)),
-            font(11.0).color(&purple),
-        )))
-        .map_err(|e| e.to_string())?;
-    }
-    if let Some((a, b)) = data.band {
-        // The band where the dynamic damper at least halves the response.
-        let fill = RGBColor(0, 158, 115).mix(0.13).filled();
-        amp.draw_series(std::iter::once(Rectangle::new([(a, y0), (b, y1)], fill)))
-            .map_err(|e| e.to_string())?;
-    }
-    for curve in &data.curves {
-        draw_curve(&mut amp, curve, |p| (p.f_hz, to_y(p.amplitude)), dpr)?;
-        let style = colour(curve.index).filled();
-        amp.draw_series(
-            curve
-                .points
-                .iter()
-                .filter(|p| p.clipped)
-                .map(|p| TriangleMarker::new((p.f_hz, to_y(p.amplitude)), px(4.0), style)),
-        )
-        .map_err(|e| e.to_string())?;
-    }
-    if let Some(clip) = data.clip {
-        let c = to_y(clip);
-        let caption = if data.unbounded {
-            "▲ clipped: undamped resonance, unbounded"
-        } else {
-            "▲ clipped: values above this line"
-        };
-        amp.draw_series(std::iter::once(Text::new(
-            caption,
-            (f0 + 0.01 * (f1 - f0), c),
-            font(11.0).color(&RGBColor(110, 110, 110)),
-        )))
-        .map_err(|e| e.to_string())?;
-    }
     let cursor = ShapeStyle {
         color: RGBColor(17, 17, 17).to_rgba(),
         filled: false,
-        stroke_width: px(1.5) as u32,
+        stroke_width: line(1.5),
     };
-    amp.draw_series(LineSeries::new(
-        vec![(data.cursor_hz, y0), (data.cursor_hz, y1)],
-        cursor,
-    ))
-    .map_err(|e| e.to_string())?;
+    let mut x_px = None;
+    for (at, area) in areas.iter().enumerate() {
+        let Some(panel) = data.panels.get(at) else {
+            continue;
+        };
+        let to_y = |a: f64| {
+            if log {
+                a.max(panel.y_range.0).log10()
+            } else {
+                a
+            }
+        };
+        let (y0, y1) = (to_y(panel.y_range.0), to_y(panel.y_range.1));
+        let mut amp = ChartBuilder::on(area)
+            .margin_top(px(if at == 0 {
+                0.9 * text_px
+            } else {
+                0.4 * text_px
+            }))
+            .margin_right(px(16.0))
+            .margin_left(px(6.0))
+            .x_label_area_size(px(4.0))
+            .y_label_area_size(y_area)
+            .build_cartesian_2d(f0..f1, y0..y1)
+            .map_err(|e| e.to_string())?;
+        let unit = panel.unit;
+        let y_format = |v: &f64| -> String {
+            if log {
+                let rounded = v.round();
+                if (v - rounded).abs() < 1e-6 {
+                    with_unit(10f64.powf(rounded), unit)
+                } else {
+                    String::new()
+                }
+            } else {
+                with_unit(*v, unit)
+            }
+        };
+        let decades = ((y1 - y0).ceil() as usize).clamp(2, 12);
+        // Fewer ticks on a short panel, so that large text never collides.
+        let room = (area.dim_in_pixel().1 as f64 / dpr / (2.2 * text_px)).floor() as usize;
+        amp.configure_mesh()
+            .x_labels(0)
+            .y_labels(if log {
+                (decades + 1).min(room.max(2))
+            } else {
+                6.min(room.max(2))
+            })
+            .y_label_formatter(&y_format)
+            .label_style(tick.clone())
+            .light_line_style(RGBColor(236, 236, 236))
+            .bold_line_style(RGBColor(215, 215, 215))
+            .draw()
+            .map_err(|e| e.to_string())?;
+        if let Some((a, b)) = data.band {
+            // The band where the dynamic damper at least halves the response.
+            let fill = RGBColor(0, 158, 115).mix(0.13).filled();
+            amp.draw_series(std::iter::once(Rectangle::new([(a, y0), (b, y1)], fill)))
+                .map_err(|e| e.to_string())?;
+        }
+        for &(mode, f) in &data.markers {
+            let style = ShapeStyle {
+                color: RGBColor(120, 120, 120).to_rgba(),
+                filled: false,
+                stroke_width: line(1.0),
+            };
+            amp.draw_series(DashedLineSeries::new(
+                vec![(f, y0), (f, y1)],
+                px(4.0),
+                px(4.0),
+                style,
+            ))
+            .map_err(|e| e.to_string())?;
+            if at == 0 {
+                amp.draw_series(std::iter::once(Text::new(
+                    format!("f{mode}"),
+                    (f, y1),
+                    tick.clone().color(&RGBColor(90, 90, 90)),
+                )))
+                .map_err(|e| e.to_string())?;
+            }
+        }
+        // The periodic load's harmonic frequencies, dotted in the loads' colour, labelled
+        // `n×` at the foot (the curves are the response to the harmonic loads; these mark
+        // where the periodic load drives).
+        for m in &data.harmonic_markers {
+            let purple = RGBColor(142, 42, 107);
+            let style = ShapeStyle {
+                color: purple.mix(0.8),
+                filled: false,
+                stroke_width: line(1.5),
+            };
+            amp.draw_series(DashedLineSeries::new(
+                vec![(m.frequency_hz, y0), (m.frequency_hz, y1)],
+                px(2.0),
+                px(3.0),
+                style,
+            ))
+            .map_err(|e| e.to_string())?;
+            if at == 0 {
+                amp.draw_series(std::iter::once(Text::new(
+                    format!("{}×", m.order),
+                    (m.frequency_hz, y0 + 0.1 * (y1 - y0)),
+                    tick.clone().color(&purple),
+                )))
+                .map_err(|e| e.to_string())?;
+            }
+        }
+        for curve in data.curves.iter().filter(|c| c.panel == at) {
+            draw_curve(
+                &mut amp,
+                curve,
+                |p| (p.f_hz, to_y(p.amplitude)),
+                dpr,
+                legibility.line,
+            )?;
+            let style = colour(curve.index).filled();
+            amp.draw_series(
+                curve
+                    .points
+                    .iter()
+                    .filter(|p| p.clipped)
+                    .map(|p| TriangleMarker::new((p.f_hz, to_y(p.amplitude)), px(4.0), style)),
+            )
+            .map_err(|e| e.to_string())?;
+        }
+        if let Some(clip) = panel.clip {
+            let c = to_y(clip);
+            let caption = if panel.unbounded {
+                "▲ clipped: undamped resonance, unbounded"
+            } else {
+                "▲ clipped: values above this line"
+            };
+            amp.draw_series(std::iter::once(Text::new(
+                caption,
+                (f0 + 0.01 * (f1 - f0), c),
+                tick.clone().color(&RGBColor(110, 110, 110)),
+            )))
+            .map_err(|e| e.to_string())?;
+        }
+        amp.draw_series(LineSeries::new(
+            vec![(data.cursor_hz, y0), (data.cursor_hz, y1)],
+            cursor,
+        ))
+        .map_err(|e| e.to_string())?;
+        // The panel's caption across its top left, inside the plot (a rotated caption would
+        // not fit a short panel, and large text reads better level).
+        {
+            use plotters::style::text_anchor::{HPos, Pos, VPos};
+            let (xs, ys) = amp.plotting_area().get_pixel_range();
+            let style = TextStyle::from(caption.clone())
+                .color(&RGBColor(60, 60, 60))
+                .pos(Pos::new(HPos::Left, VPos::Top));
+            root.draw(&Text::new(
+                panel.y_label.clone(),
+                (xs.start + px(6.0), ys.start + px(2.0)),
+                style,
+            ))
+            .map_err(|e| e.to_string())?;
+        }
+        if x_px.is_none() {
+            x_px = Some(amp.plotting_area().get_pixel_range().0);
+        }
+    }
 
     let mut phase = ChartBuilder::on(&lower)
         .margin_right(px(16.0))
         .margin_left(px(6.0))
         .margin_bottom(px(4.0))
-        .x_label_area_size(px(40.0))
-        .y_label_area_size(px(74.0))
+        .x_label_area_size(px(2.0 * text_px + 14.0))
+        .y_label_area_size(y_area)
         .build_cartesian_2d(f0..f1, -190.0..190.0)
         .map_err(|e| e.to_string())?;
     // Phase ticks at the quarter turns, which plotters' automatic choice would miss.
@@ -188,10 +248,9 @@ pub fn draw(
         .y_labels(0)
         .x_labels(10)
         .x_label_formatter(&|v| super::format::sig(*v, 3))
-        .y_desc("phase")
         .x_desc("frequency (Hz)")
-        .axis_desc_style(font(12.0))
-        .label_style(font(11.0))
+        .axis_desc_style(caption.clone())
+        .label_style(tick.clone())
         .light_line_style(RGBColor(236, 236, 236))
         .bold_line_style(RGBColor(215, 215, 215))
         .draw()
@@ -209,10 +268,28 @@ pub fn draw(
     {
         let (x_range, _) = phase.plotting_area().get_pixel_range();
         let area = phase.plotting_area();
-        for tick in [-180.0f64, -90.0, 0.0, 90.0, 180.0] {
+        // Every quarter turn labelled where there is room, else the half turns.
+        let quarter =
+            (area.map_coordinate(&(f0, 0.0)).1 - area.map_coordinate(&(f0, 90.0)).1) as f64;
+        let ticks: &[f64] = if quarter >= 1.25 * text_px * dpr {
+            &[-180.0, -90.0, 0.0, 90.0, 180.0]
+        } else {
+            &[-180.0, 0.0, 180.0]
+        };
+        use plotters::style::text_anchor::{HPos, Pos, VPos};
+        let (_, ys) = area.get_pixel_range();
+        let style = TextStyle::from(caption.clone())
+            .color(&RGBColor(60, 60, 60))
+            .pos(Pos::new(HPos::Left, VPos::Top));
+        root.draw(&Text::new(
+            "phase",
+            (x_range.start + px(6.0), ys.start + px(1.0)),
+            style,
+        ))
+        .map_err(|e| e.to_string())?;
+        for &tick in ticks {
             let (_, y) = area.map_coordinate(&(f0, tick));
-            use plotters::style::text_anchor::{HPos, Pos, VPos};
-            let style = TextStyle::from(font(11.0)).pos(Pos::new(HPos::Right, VPos::Center));
+            let style = TextStyle::from(font(text_px)).pos(Pos::new(HPos::Right, VPos::Center));
             let label = Text::new(format!("{tick:.0}°"), (x_range.start - px(6.0), y), style);
             root.draw(&label).map_err(|e| e.to_string())?;
         }
@@ -240,7 +317,7 @@ pub fn draw(
                 points: Vec::new(),
                 ..curve.clone()
             };
-            draw_line(&mut phase, &single, r, dpr)?;
+            draw_line(&mut phase, &single, r, dpr, legibility.line)?;
         }
     }
     phase
@@ -251,7 +328,7 @@ pub fn draw(
         .map_err(|e| e.to_string())?;
     root.present().map_err(|e| e.to_string())?;
 
-    let (x_range, _) = amp.plotting_area().get_pixel_range();
+    let x_range = x_px.unwrap_or_else(|| phase.plotting_area().get_pixel_range().0);
     Ok(ChartGeometry {
         x_px: (x_range.start as f64 / dpr, x_range.end as f64 / dpr),
         f_range: data.f_range,
@@ -269,9 +346,10 @@ fn draw_curve(
     curve: &Curve,
     map: impl Fn(&super::chart_data::CurvePoint) -> (f64, f64),
     dpr: f64,
+    weight: f64,
 ) -> Result<(), String> {
     let points: Vec<(f64, f64)> = curve.points.iter().map(map).collect();
-    draw_line(chart, curve, points, dpr)
+    draw_line(chart, curve, points, dpr, weight)
 }
 
 fn draw_line(
@@ -279,6 +357,7 @@ fn draw_line(
     curve: &Curve,
     points: Vec<(f64, f64)>,
     dpr: f64,
+    weight: f64,
 ) -> Result<(), String> {
     // A baseline is a broad grey band under the curves; a preview a dotted line in the
     // output's colour over them; the current model as the legend shows it.
@@ -294,7 +373,7 @@ fn draw_line(
     let style = ShapeStyle {
         color,
         filled: false,
-        stroke_width: (width * dpr).round() as u32,
+        stroke_width: (width * weight * dpr).round() as u32,
     };
     if dash == 0 {
         chart

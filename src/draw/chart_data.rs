@@ -1,5 +1,6 @@
 //! What the frequency-response chart shows, computed without any drawing: amplitude and phase
-//! curves per output, the axis ranges, the natural-frequency markers, the markers of a
+//! curves per output on an amplitude panel per kind of motion (translations in m, rotations
+//! in rad: one axis never mixes them), the axis ranges, the natural-frequency markers, the markers of a
 //! periodic load's harmonic frequencies, and the clip line for undamped resonances.
 //!
 //! An undamped peak is unbounded; the chart clips it at a visible maximum and marks the clipped
@@ -52,6 +53,8 @@ pub struct Curve {
     pub unit: &'static str,
     pub points: Vec<CurvePoint>,
     pub role: Role,
+    /// Index into [`ChartData::panels`].
+    pub panel: usize,
 }
 
 /// Another model's response to draw with the current one's.
@@ -62,31 +65,53 @@ pub struct Comparison<'a> {
     pub rows: &'a [Option<usize>],
 }
 
+/// One amplitude axis of the chart. Translations (m) and rotations (rad) never share one: a
+/// model with both gets two panels, translations above.
 #[derive(Clone, Debug, PartialEq)]
-pub struct ChartData {
-    pub curves: Vec<Curve>,
-    pub f_range: (f64, f64),
+pub struct Panel {
+    /// The panel of rotations (rad, rad/s, rad/s²), else of translations.
+    pub rotation: bool,
     /// Amplitude axis range (positive for a log axis).
     pub y_range: (f64, f64),
-    pub log: bool,
-    /// Natural frequencies in range (Hz) with their mode numbers (1-based).
-    pub markers: Vec<(usize, f64)>,
-    pub cursor_hz: f64,
-    /// The amplitude axis caption, e.g. "displacement amplitude (m)".
-    pub y_label: String,
+    /// The amplitude above which curves are clipped (whether or not any is).
+    pub cap: f64,
     /// The clip level, when any point is clipped.
     pub clip: Option<f64>,
     /// Some point is unbounded (an undamped mode exactly at its natural frequency), not just
     /// tall.
     pub unbounded: bool,
+    /// The axis caption, e.g. "displacement (m)".
+    pub y_label: String,
+    /// The axis's unit, e.g. "m" or "rad/s".
+    pub unit: &'static str,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct ChartData {
+    pub curves: Vec<Curve>,
+    /// The amplitude panels (one or two), each curve on [`Curve::panel`].
+    pub panels: Vec<Panel>,
+    pub f_range: (f64, f64),
+    pub log: bool,
+    /// Natural frequencies in range (Hz) with their mode numbers (1-based).
+    pub markers: Vec<(usize, f64)>,
+    pub cursor_hz: f64,
     /// The harmonic frequencies of the model's periodic loads in range (the curves are the
     /// response to the harmonic loads only; these mark where the periodic load drives).
     /// Empty unless [`ChartData::with_periodic_loads`] adds them.
     pub harmonic_markers: Vec<HarmonicMarker>,
-    /// The amplitude above which curves are clipped (whether or not any is).
-    pub cap: f64,
     /// A frequency band to shade (Hz): where a dynamic damper halves the response.
     pub band: Option<(f64, f64)>,
+}
+
+impl ChartData {
+    /// The panel of translations if there is one, else the first.
+    pub fn main_panel(&self) -> Option<&Panel> {
+        self.panels
+            .iter()
+            .find(|p| !p.rotation)
+            .or(self.panels.first())
+    }
 }
 
 /// A harmonic frequency of a periodic load, for a marker on the frequency axis.
@@ -122,10 +147,11 @@ impl ChartData {
                 let Some(template) = current.iter().find(|cv| cv.index == k) else {
                     continue;
                 };
+                let panel = template.panel;
                 let points = values
                     .iter()
                     .zip(&c.response.frequencies_hz)
-                    .map(|(v, &f_hz)| self.point(*v, f_hz))
+                    .map(|(v, &f_hz)| self.point(panel, *v, f_hz))
                     .collect();
                 let curve = Curve {
                     points,
@@ -145,33 +171,15 @@ impl ChartData {
         self
     }
 
-    /// A sample clipped at the chart's cap (an unbounded one drawn at the cap, marked).
-    fn point(&mut self, v: Option<C64>, f_hz: f64) -> CurvePoint {
-        match v {
-            Some(c) if c.norm().is_finite() => {
-                let a = c.norm();
-                let clipped = a > self.cap;
-                if clipped {
-                    self.clip = Some(self.cap);
-                }
-                CurvePoint {
-                    f_hz,
-                    amplitude: a.min(self.cap),
-                    phase_deg: Some(phase_deg(c)),
-                    clipped,
-                }
-            }
-            _ => {
-                self.clip = Some(self.cap);
-                self.unbounded = true;
-                CurvePoint {
-                    f_hz,
-                    amplitude: self.cap,
-                    phase_deg: None,
-                    clipped: true,
-                }
-            }
+    /// A sample clipped at its panel's cap (an unbounded one drawn at the cap, marked).
+    fn point(&mut self, panel: usize, v: Option<C64>, f_hz: f64) -> CurvePoint {
+        let p = &mut self.panels[panel];
+        let (point, clipped, unbounded) = clip_point(v, f_hz, p.cap);
+        if clipped {
+            p.clip = Some(p.cap);
         }
+        p.unbounded |= unbounded;
+        point
     }
 
     /// The chart with the harmonic frequencies of `model`'s periodic loads marked (those in
@@ -182,19 +190,69 @@ impl ChartData {
     }
 }
 
-/// The common unit of the curves, or a mixed one.
-fn caption(quantity: Quantity, units: &[&'static str]) -> String {
-    let name = match quantity {
-        Quantity::Displacement => "displacement",
-        Quantity::Velocity => "velocity",
-        Quantity::Acceleration => "acceleration",
+/// The amplitude axis's caption, e.g. "displacement (m)" or "angular velocity (rad/s)" (the
+/// ticks carry the unit with its prefix too).
+fn caption(quantity: Quantity, rotation: bool, unit: &str) -> String {
+    let name = match (quantity, rotation) {
+        (Quantity::Displacement, false) => "displacement",
+        (Quantity::Velocity, false) => "velocity",
+        (Quantity::Acceleration, false) => "acceleration",
+        (Quantity::Displacement, true) => "rotation",
+        (Quantity::Velocity, true) => "angular velocity",
+        (Quantity::Acceleration, true) => "angular acceleration",
     };
-    let mut unique: Vec<&str> = units.to_vec();
-    unique.dedup();
-    format!("{name} amplitude ({})", unique.join(", "))
+    format!("{name} ({unit})")
 }
 
-/// Builds the chart for `response` (one row per probe), showing the probes not in `hidden`.
+/// A sample clipped at `cap`: the point, whether it was clipped, whether it was unbounded.
+fn clip_point(v: Option<C64>, f_hz: f64, cap: f64) -> (CurvePoint, bool, bool) {
+    match v {
+        Some(c) if c.norm().is_finite() => {
+            let a = c.norm();
+            let clipped = a > cap;
+            let point = CurvePoint {
+                f_hz,
+                amplitude: a.min(cap),
+                phase_deg: Some(phase_deg(c)),
+                clipped,
+            };
+            (point, clipped, false)
+        }
+        _ => {
+            let point = CurvePoint {
+                f_hz,
+                amplitude: cap,
+                phase_deg: None,
+                clipped: true,
+            };
+            (point, true, true)
+        }
+    }
+}
+
+/// The clip level and the axis range of one panel's values: the largest finite value, but at
+/// most a thousand times the median; a log axis spans six decades below the top (or down to
+/// the smallest value, if higher).
+fn panel_range(mut finite: Vec<f64>, log: bool) -> (f64, (f64, f64)) {
+    crate::sort::by_key(&mut finite, |&v| v);
+    let largest = finite.last().copied().unwrap_or(1.0);
+    let median = if finite.is_empty() {
+        1.0
+    } else {
+        finite[finite.len() / 2]
+    };
+    let cap = largest.min(1e3 * median);
+    let y_range = if log {
+        let smallest = finite.first().copied().unwrap_or(cap * 1e-6);
+        (smallest.max(cap * 1e-6), cap * 2.0)
+    } else {
+        (0.0, cap * 1.08)
+    };
+    (cap, y_range)
+}
+
+/// Builds the chart for `response` (one row per probe), showing the probes not in `hidden`:
+/// translations on one amplitude panel, rotations on another.
 pub fn chart_data(
     response: &Response,
     probes: &[Probe],
@@ -210,68 +268,57 @@ pub fn chart_data(
     let visible: Vec<usize> = (0..probes.len().min(response.values.len()))
         .filter(|k| !hidden.contains(k))
         .collect();
-    let mut finite: Vec<f64> = visible
-        .iter()
-        .flat_map(|&k| response.values[k].iter().flatten().map(|c| c.norm()))
-        .filter(|v| v.is_finite() && *v > 0.0)
-        .collect();
-    crate::sort::by_key(&mut finite, |&v| v);
-    let largest = finite.last().copied().unwrap_or(1.0);
-    let median = if finite.is_empty() {
-        1.0
-    } else {
-        finite[finite.len() / 2]
-    };
-    let cap = largest.min(1e3 * median);
-    let mut any_clipped = false;
-    let mut unbounded = false;
+    let mut panels = Vec::new();
     let mut curves = Vec::with_capacity(visible.len());
-    let mut units = Vec::new();
-    for &k in &visible {
-        let unit = response.quantity.unit(probes[k].axis == Axis::Rz);
-        units.push(unit);
-        let points = response.values[k]
+    for rotation in [false, true] {
+        let members: Vec<usize> = visible
             .iter()
-            .zip(&response.frequencies_hz)
-            .map(|(v, &f_hz)| match v {
-                Some(c) => {
-                    let a = c.norm();
-                    let clipped = a > cap;
-                    any_clipped |= clipped;
-                    CurvePoint {
-                        f_hz,
-                        amplitude: a.min(cap),
-                        phase_deg: Some(phase_deg(*c)),
-                        clipped,
-                    }
-                }
-                None => {
-                    any_clipped = true;
-                    unbounded = true;
-                    CurvePoint {
-                        f_hz,
-                        amplitude: cap,
-                        phase_deg: None,
-                        clipped: true,
-                    }
-                }
-            })
+            .copied()
+            .filter(|&k| (probes[k].axis == Axis::Rz) == rotation)
             .collect();
-        curves.push(Curve {
-            label: probes[k].label.clone(),
-            index: k,
+        if members.is_empty() {
+            continue;
+        }
+        let finite: Vec<f64> = members
+            .iter()
+            .flat_map(|&k| response.values[k].iter().flatten().map(|c| c.norm()))
+            .filter(|v| v.is_finite() && *v > 0.0)
+            .collect();
+        let (cap, y_range) = panel_range(finite, log);
+        let unit = response.quantity.unit(rotation);
+        let mut panel = Panel {
+            rotation,
+            y_range,
+            cap,
+            clip: None,
+            unbounded: false,
+            y_label: caption(response.quantity, rotation, unit),
             unit,
-            points,
-            role: Role::Current,
-        });
+        };
+        for k in members {
+            let points = response.values[k]
+                .iter()
+                .zip(&response.frequencies_hz)
+                .map(|(v, &f_hz)| {
+                    let (point, clipped, unbounded) = clip_point(*v, f_hz, cap);
+                    if clipped {
+                        panel.clip = Some(cap);
+                    }
+                    panel.unbounded |= unbounded;
+                    point
+                })
+                .collect();
+            curves.push(Curve {
+                label: probes[k].label.clone(),
+                index: k,
+                unit,
+                points,
+                role: Role::Current,
+                panel: panels.len(),
+            });
+        }
+        panels.push(panel);
     }
-    let y_range = if log {
-        // Six decades below the top, or down to the smallest value if that is higher.
-        let smallest = finite.first().copied().unwrap_or(cap * 1e-6);
-        (smallest.max(cap * 1e-6), cap * 2.0)
-    } else {
-        (0.0, cap * 1.08)
-    };
     let markers = (0..modes.len())
         .filter(|&i| !modes.rigid[i])
         .map(|i| (i + 1, modes.frequency_hz(i)))
@@ -279,17 +326,70 @@ pub fn chart_data(
         .collect();
     ChartData {
         curves,
+        panels,
         f_range,
-        y_range,
         log,
         markers,
         cursor_hz,
-        y_label: caption(response.quantity, &units),
-        clip: any_clipped.then_some(cap),
-        unbounded,
         harmonic_markers: Vec::new(),
-        cap,
         band: None,
+    }
+}
+
+/// What a person calls output `probe` of `model`, with the motion it reads: its label if the
+/// model gives one, else its body (and the point, away from the centre) — "block — vertical
+/// (y)", "block at (0, 0.1) m — horizontal (x)", "pitch — rotation (rz)" — never the file's
+/// `block@0,0.1:x`.
+pub fn output_name(model: &Model, probe: &Probe) -> String {
+    let motion = match probe.axis {
+        Axis::X => "horizontal (x)",
+        Axis::Y => "vertical (y)",
+        Axis::Rz => "rotation (rz)",
+    };
+    let Some(body) = model.bodies.get(probe.body) else {
+        return probe.label.clone();
+    };
+    let generated = crate::model::check::probe_label(&body.id, probe.at, body.centre, probe.axis);
+    if probe.label != generated {
+        format!("{} — {motion}", probe.label)
+    } else if probe.at == body.centre {
+        format!("{} — {motion}", body.id)
+    } else {
+        format!(
+            "{} at ({}, {}) m — {motion}",
+            body.id,
+            super::format::sig(probe.at[0], 4),
+            super::format::sig(probe.at[1], 4)
+        )
+    }
+}
+
+/// Whether a shown curve has a peak within ±3 % of `f_hz` (a local maximum of its samples, or a
+/// clipped point): a natural frequency without one is a mode the shown outputs hardly see.
+pub fn has_peak_near(data: &ChartData, f_hz: f64) -> bool {
+    let near = |f: f64| (f - f_hz).abs() <= 0.03 * f_hz;
+    data.curves
+        .iter()
+        .filter(|c| c.role == Role::Current)
+        .any(|c| {
+            let a: Vec<f64> = c.points.iter().map(|p| p.amplitude).collect();
+            c.points.iter().any(|p| p.clipped && near(p.f_hz))
+                || super::cursor::extremes(&a, super::cursor::Extreme::Peak)
+                    .into_iter()
+                    .any(|i| near(c.points[i].f_hz))
+        })
+}
+
+/// What the chart says about the natural-frequency marker of `mode` (1-based) at `f_hz`.
+pub fn marker_note(data: &ChartData, mode: usize, f_hz: f64) -> String {
+    let head = format!("Mode {mode} at {} Hz", super::format::sig(f_hz, 4));
+    if has_peak_near(data, f_hz) {
+        format!("{head}: the peak of its resonance.")
+    } else {
+        format!(
+            "{head}: no peak in the shown outputs — this mode hardly moves them (or the load \
+             hardly drives it). Show other outputs, or animate the mode to see what it moves."
+        )
     }
 }
 

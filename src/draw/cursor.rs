@@ -55,7 +55,11 @@ pub fn refine(lo: f64, hi: f64, kind: Extreme, amplitude: impl Fn(f64) -> f64) -
     };
     let g = |f: f64| {
         let a = amplitude(f);
-        if a.is_finite() { sign * a } else { f64::INFINITY }
+        if a.is_finite() {
+            sign * a
+        } else {
+            f64::INFINITY
+        }
     };
     let ratio = 0.5 * (5f64.sqrt() - 1.0);
     let (mut a, mut b) = (lo.min(hi), lo.max(hi));

@@ -1,4 +1,4 @@
-//! Numbers with units for the page: engineering prefixes for lengths, four significant digits;
+//! Numbers with units for the page: SI prefixes and four significant digits;
 //! engineering notation and the blank/grey/normal classification of matrix-table cells.
 
 /// `x` with 4 significant digits, in plain notation for 1e-3 ≤ |x| < 1e5, else `1.234e-6`.
@@ -29,31 +29,41 @@ pub fn sig(x: f64, digits: usize) -> String {
     }
 }
 
-/// A value with its SI unit, using m/mm/µm (and the same for m/s, m/s²) so that students
-/// read "3.27 mm" rather than "0.00327 m".
+/// A value with its SI unit and a prefix, four significant digits, so that students read
+/// "3.27 mm", "120 mrad" and "2.5 MN/m" rather than "0.00327 m" or "2.5e6 N/m". Smaller
+/// prefixes (m, µ, n, p) go on every unit but the kilogram (which has one) and degrees; larger
+/// ones (k, M, G) on forces, stiffnesses and frequencies only (no "km" for a machine).
 pub fn with_unit(x: f64, unit: &str) -> String {
     if !x.is_finite() {
         return format!("— {unit}");
     }
-    if let Some(rest) = unit.strip_prefix('m')
-        && (rest.is_empty() || rest.starts_with('/'))
-    {
-        let a = x.abs();
-        let (factor, prefix) = if a == 0.0 || a >= 1.0 {
-            (1.0, "m")
-        } else if a >= 1e-3 {
-            (1e3, "mm")
-        } else if a >= 1e-6 {
-            (1e6, "µm")
-        } else {
-            (1e9, "nm")
-        };
-        return format!("{} {prefix}{rest}", sig(x * factor, 4));
-    }
     if unit.is_empty() {
-        sig(x, 4)
-    } else {
-        format!("{} {unit}", sig(x, 4))
+        return sig(x, 4);
+    }
+    let a = x.abs();
+    let prefixable = !(unit.starts_with("kg") || unit.starts_with('°') || unit == "%");
+    if !prefixable || a == 0.0 {
+        return format!("{} {unit}", sig(x, 4));
+    }
+    let upward = unit.starts_with('N') || unit.starts_with("Hz") || unit.starts_with("Pa");
+    const PREFIXES: [(f64, &str); 8] = [
+        (1e9, "G"),
+        (1e6, "M"),
+        (1e3, "k"),
+        (1.0, ""),
+        (1e-3, "m"),
+        (1e-6, "µ"),
+        (1e-9, "n"),
+        (1e-12, "p"),
+    ];
+    // The largest prefix the value reaches once rounded to four digits (999.96 µm is 1 mm).
+    let chosen = PREFIXES
+        .iter()
+        .filter(|(f, _)| upward || *f <= 1.0)
+        .find(|(f, _)| a >= f * (1.0 - 5e-5));
+    match chosen {
+        Some((f, prefix)) => format!("{} {prefix}{unit}", sig(x / f, 4)),
+        None => format!("{} {unit}", sig(x, 4)),
     }
 }
 

@@ -10,9 +10,9 @@ use nalgebra::DMatrix;
 
 use super::format::{eng, sig};
 use super::method::{EntrySource, LinkStep, MethodSteps, ModalAmplitude, Scale, Table};
-use crate::sort::ascending;
 use crate::model::{Axis, Model};
 use crate::solver::{Energy, Modes, Uncoupled};
+use crate::sort::ascending;
 
 /// The most rows (and columns) a matrix table shows at once: a 30-body chain has 90 DOFs,
 /// and a table of 8100 cells is neither readable nor quick to lay out.

@@ -340,12 +340,11 @@ pub fn App() -> Html {
     // Leaving an edited model for another: it is kept in this browser (the notice and the model
     // menu offer it back), before autosave stores the new one in its place.
     {
-        let left = use_mut_ref(|| (*state).clone());
-        let state = state.clone();
-        use_effect_with(state.document, move |_| {
-            let before = left.replace((*state).clone());
-            if before.document != state.document && before.is_own() && state.source != Source::Link {
-                storage::park(&before);
+        // The reducer says which model was left ([`AppState::kept`]); this keeps it.
+        let kept = state.kept.clone();
+        use_effect_with(kept.as_ref().map(|k| Rc::as_ptr(k) as usize), move |_| {
+            if let Some(k) = kept {
+                storage::park(&k.0, &k.1);
             }
         });
     }
@@ -482,7 +481,7 @@ pub fn App() -> Html {
                     <section class="panel panel-model" aria-labelledby="model-heading">
                         <div class="model-head">
                             <h2 id="model-heading">{ "Model" }</h2>
-                            { about(state.file.name.as_deref(), state.file.description.as_deref()) }
+                            { about(state.file.name.as_deref(), state.file.description.as_deref(), &results) }
                         </div>
                         <Toolbar />
                         { for confirm }
@@ -606,18 +605,36 @@ fn notice_view(n: &Notice, state: &StateHandle) -> Html {
 
 /// The model's description for students: its first sentence beside the heading, the rest a
 /// click away.
-fn about(name: Option<&str>, description: Option<&str>) -> Html {
+fn about(name: Option<&str>, description: Option<&str>, results: &Results) -> Html {
     let Some(text) = description.map(str::trim).filter(|t| !t.is_empty()) else {
         return html! {};
     };
     let label = format!("About {}", name.unwrap_or("this model"));
+    // Where the description's figures differ from the table's, say why.
+    let natural: Vec<f64> = match results.analysis.as_ref() {
+        Ok(a) => (0..a.modes.len())
+            .map(|i| {
+                if a.modes.rigid[i] {
+                    f64::NAN
+                } else {
+                    a.modes.frequency_hz(i)
+                }
+            })
+            .collect(),
+        Err(_) => Vec::new(),
+    };
+    let note = crate::draw::advice::description_note(text, &natural)
+        .map(|n| html! { <p class="small muted" id="model-about-note">{ n }</p> });
     match text.split_once(". ") {
-        Some((first, rest)) if !rest.trim().is_empty() => html! {
+        Some((first, rest)) if !rest.trim().is_empty() || note.is_some() => html! {
             <details class="about" id="model-about">
-                <summary aria-label={label}>{ format!("{first}.") }</summary>
+                <summary><span class="visually-hidden">{ format!("{label}: ") }</span>{ format!("{first}.") }</summary>
                 <p>{ rest.to_owned() }</p>
+                { for note }
             </details>
         },
-        _ => html! { <p class="about" id="model-about" aria-label={label}>{ text.to_owned() }</p> },
+        _ => {
+            html! { <p class="about" id="model-about"><span class="visually-hidden">{ format!("{label}: ") }</span>{ text.to_owned() }</p> }
+        }
     }
 }

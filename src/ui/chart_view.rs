@@ -1,6 +1,8 @@
 //! The frequency-response chart: amplitude and phase of the outputs against frequency, with
-//! the excitation-frequency cursor (drag it, or use the arrow keys), its read-out, a legend that
-//! shows and hides outputs, and the controls for quantity, scale and outputs.
+//! the excitation-frequency cursor (drag it, use the arrow keys, jump to the next peak or notch,
+//! or type a frequency in Hz or rpm), its read-out, a legend that shows and hides outputs, and
+//! the controls for quantity, scale and outputs. The canvas is a slider to assistive technology:
+//! its value is the cursor's frequency and the first shown output's amplitude there.
 
 use std::rc::Rc;
 
@@ -11,8 +13,13 @@ use super::StateHandle;
 use super::results::Results;
 use super::telemetry;
 use crate::doc::{Action, Edit, Target};
+use crate::draw::canvas::Legibility;
 use crate::draw::chart::{CURVE_COLOURS, CURVE_DASHES};
-use crate::draw::chart_data::{ChartGeometry, Comparison, Role, chart_data, phase_deg};
+use crate::draw::chart_data::{
+    ChartData, ChartGeometry, Comparison, Role, chart_data, marker_note, output_name, phase_deg,
+};
+use crate::draw::cursor::Extreme;
+use crate::draw::design::parse_speed;
 use crate::draw::format::{sig, with_unit};
 use crate::model::Axis;
 use crate::solver::Quantity;
@@ -46,6 +53,8 @@ pub fn ChartView(props: &Props) -> Html {
     let geometry = use_mut_ref(|| None::<ChartGeometry>);
     let dragging = use_mut_ref(|| Drag::Idle);
     let size = use_state(|| (0.0f64, 0.0f64, 1.0f64));
+    // A line under the chart: what a hovered marker means, or why a jump found nothing.
+    let note = use_state(|| None::<String>);
     let r = &props.results;
     let view = &state.view;
 
@@ -105,23 +114,27 @@ pub fn ChartView(props: &Props) -> Html {
     {
         let (canvas_ref, geometry, data) = (canvas_ref.clone(), geometry.clone(), data.clone());
         let inputs = r.inputs.clone();
-        use_effect_with((data, *size), move |(data, size)| {
-            let (w, h, dpr) = *size;
-            if let (Some(canvas), Some(data)) =
-                (canvas_ref.cast::<HtmlCanvasElement>(), data.as_ref())
-                && w > 0.0
-                && h > 0.0
-            {
-                canvas.set_width((w * dpr).round() as u32);
-                canvas.set_height((h * dpr).round() as u32);
-                let start = telemetry::now();
-                if let Ok(g) = crate::draw::chart::draw(&canvas, data, dpr) {
-                    *geometry.borrow_mut() = Some(g);
-                    let served = std::mem::take(&mut *inputs.borrow_mut());
-                    telemetry::chart_drawn(telemetry::now() - start, &served);
+        use_effect_with(
+            (data, *size, state.large_text),
+            move |(data, size, large)| {
+                let (w, h, dpr) = *size;
+                if let (Some(canvas), Some(data)) =
+                    (canvas_ref.cast::<HtmlCanvasElement>(), data.as_ref())
+                    && w > 0.0
+                    && h > 0.0
+                {
+                    canvas.set_width((w * dpr).round() as u32);
+                    canvas.set_height((h * dpr).round() as u32);
+                    let start = telemetry::now();
+                    let legibility = Legibility::new(super::font_size(Some(&canvas)), *large);
+                    if let Ok(g) = crate::draw::chart::draw(&canvas, data, dpr, legibility) {
+                        *geometry.borrow_mut() = Some(g);
+                        let served = std::mem::take(&mut *inputs.borrow_mut());
+                        telemetry::chart_drawn(telemetry::now() - start, &served);
+                    }
                 }
-            }
-        });
+            },
+        );
     }
 
     let set_from_x = {
@@ -151,9 +164,22 @@ pub fn ChartView(props: &Props) -> Html {
     };
     let on_move = {
         let (set, dragging) = (set_from_x.clone(), dragging.clone());
+        let (geometry, data, note) = (geometry.clone(), data.clone(), note.clone());
         Callback::from(move |e: PointerEvent| {
             let at = [e.offset_x() as f64, e.offset_y() as f64];
             let drag = *dragging.borrow();
+            if let (Drag::Idle, Some(g), Some(d)) =
+                (drag, *geometry.borrow(), data.as_ref().as_ref())
+            {
+                // Hovering a natural frequency's marker says what it is (and why it may have
+                // no peak).
+                let said = hovered_marker(d, &g, at[0]).map(|(mode, f)| marker_note(d, mode, f));
+                if said.is_some() && *note != said {
+                    note.set(said);
+                } else if said.is_none() && note.as_ref().is_some_and(|n| n.starts_with("Mode ")) {
+                    note.set(None);
+                }
+            }
             match drag {
                 Drag::Moving => set(at[0]),
                 Drag::Touch { from } => {
@@ -184,8 +210,50 @@ pub fn ChartView(props: &Props) -> Html {
         let dragging = dragging.clone();
         Callback::from(move |_: PointerEvent| *dragging.borrow_mut() = Drag::Idle)
     };
+    // The cursor to the nearest peak or notch of any shown output beyond it, refined on the
+    // response itself so that the read-out is the peak's own value.
+    let jump = {
+        let (state, r, note) = (state.clone(), r.clone(), note.clone());
+        let hidden = view.hidden.clone();
+        Rc::new(move |up: bool, kind: Extreme| {
+            let from = r.excitation_hz;
+            let found = (0..r.probes.len())
+                .filter(|k| !hidden.contains(k))
+                .filter_map(|k| r.jump(k, from, up, kind))
+                .min_by(|a, b| (a - from).abs().total_cmp(&(b - from).abs()));
+            match found {
+                Some(f) => {
+                    note.set(None);
+                    state.dispatch(Action::SetExcitation(f));
+                }
+                None => note.set(Some(format!(
+                    "No {} {} {} Hz in the shown outputs.",
+                    if kind == Extreme::Peak {
+                        "peak"
+                    } else {
+                        "notch"
+                    },
+                    if up { "above" } else { "below" },
+                    sig(from, 4)
+                ))),
+            }
+        })
+    };
+    let jump_button = |id: &'static str,
+                       text: &'static str,
+                       label: &'static str,
+                       keys: &'static str,
+                       up: bool,
+                       kind: Extreme| {
+        let jump = jump.clone();
+        let onclick = Callback::from(move |_| jump(up, kind));
+        html! {
+            <button type="button" class="button jump" {id} {onclick} aria-label={label} title={format!("{label} ({keys})")} aria-keyshortcuts={keys}>{ text }</button>
+        }
+    };
     let on_key = {
         let state = state.clone();
+        let jump = jump.clone();
         let sweep = r.model.sweep;
         let f = r.excitation_hz;
         Callback::from(move |e: KeyboardEvent| {
@@ -194,12 +262,48 @@ pub fn ChartView(props: &Props) -> Html {
             let next = match e.key().as_str() {
                 "ArrowRight" | "ArrowUp" => f + step * big,
                 "ArrowLeft" | "ArrowDown" => f - step * big,
+                "PageUp" => f + step * 10.0,
+                "PageDown" => f - step * 10.0,
                 "Home" => sweep.f_min_hz,
                 "End" => sweep.f_max_hz,
+                "p" => return jump(true, Extreme::Peak),
+                "P" => return jump(false, Extreme::Peak),
+                "n" => return jump(true, Extreme::Notch),
+                "N" => return jump(false, Extreme::Notch),
                 _ => return,
             };
             e.prevent_default();
             state.dispatch(Action::SetExcitation(next));
+        })
+    };
+    // A typed frequency: "6", "6.2 Hz", "372 rpm"; out of the chart's range it goes to the end.
+    // The message and the cursor frequency it is about: it goes when the cursor moves on.
+    let cursor_error = use_state(|| None::<(String, u64)>);
+    let on_typed = {
+        let (state, cursor_error) = (state.clone(), cursor_error.clone());
+        let sweep = r.model.sweep;
+        let current = r.excitation_hz;
+        Callback::from(move |e: Event| {
+            let input: HtmlInputElement = e.target_unchecked_into();
+            match parse_speed(&input.value()) {
+                Ok(f) => {
+                    let inside = f.clamp(sweep.f_min_hz, sweep.f_max_hz);
+                    cursor_error.set((inside != f).then(|| {
+                        let text = format!(
+                            "{} Hz is outside the chart's range, {}–{} Hz: the cursor is at its end.",
+                            sig(f, 4),
+                            sig(sweep.f_min_hz, 4),
+                            sig(sweep.f_max_hz, 4)
+                        );
+                        (text, inside.to_bits())
+                    }));
+                    state.dispatch(Action::SetExcitation(inside));
+                }
+                Err(why) => cursor_error.set(Some((
+                    format!("{why}. Type a frequency such as 6, 6 Hz or 360 rpm."),
+                    current.to_bits(),
+                ))),
+            }
         })
     };
 
@@ -215,7 +319,7 @@ pub fn ChartView(props: &Props) -> Html {
     // The chart for slides: a PNG on white at twice the screen's resolution; the response as
     // CSV with units in the header row.
     let on_png = {
-        let (data, size) = (data.clone(), *size);
+        let (data, size, large) = (data.clone(), *size, state.large_text);
         Callback::from(move |_| {
             let (Some(data), Some(document)) = (
                 data.as_ref().as_ref(),
@@ -232,7 +336,8 @@ pub fn ChartView(props: &Props) -> Html {
             let (w, h) = (size.0.max(320.0), size.1.max(240.0));
             canvas.set_width((2.0 * w) as u32);
             canvas.set_height((2.0 * h) as u32);
-            if crate::draw::chart::draw(&canvas, data, 2.0).is_ok()
+            let legibility = Legibility::new(16.0, large);
+            if crate::draw::chart::draw(&canvas, data, 2.0, legibility).is_ok()
                 && let Ok(url) = canvas.to_data_url_with_type("image/png")
             {
                 let _ = super::header::download_url("frequency-response.png", &url);
@@ -301,6 +406,7 @@ pub fn ChartView(props: &Props) -> Html {
     };
     let legend = r.probes.iter().enumerate().map(|(k, probe)| {
         let shown = !view.hidden.contains(&k);
+        let name = output_name(&r.model, probe);
         let toggle = {
             let state = state.clone();
             Callback::from(move |_| state.dispatch(Action::ToggleOutput(k)))
@@ -313,12 +419,12 @@ pub fn ChartView(props: &Props) -> Html {
         html! {
             <li class={classes!((!shown).then_some("hidden-output"))}>
                 <label>
-                    <input type="checkbox" checked={shown} onchange={toggle} aria-label={format!("Show {}", probe.label)} />
+                    <input type="checkbox" checked={shown} onchange={toggle} aria-label={format!("Show {name}")} />
                     { swatch(k) }
-                    <span class="readout-label">{ probe.label.clone() }</span>
+                    <span class="readout-label" title={probe.label.clone()}>{ name.clone() }</span>
                 </label>
                 if removable {
-                    <button type="button" class="link-button probe-remove" onclick={remove} aria-label={format!("Remove output {}", probe.label)}>{ "remove" }</button>
+                    <button type="button" class="link-button probe-remove" onclick={remove} aria-label={format!("Remove output {name}")}>{ "remove" }</button>
                 }
                 if shown {
                     <span class="readout-value">{ value_at_cursor(probe) }</span>
@@ -327,9 +433,49 @@ pub fn ChartView(props: &Props) -> Html {
         }
     });
     let readout = html! {
-        <div class="readout" aria-live="polite" id="chart-readout">
-            <strong>{ format!("f = {} Hz", sig(r.excitation_hz, 4)) }</strong>
+        <div class="readout" id="chart-readout">
+            <strong>{ format!("f = {} Hz", sig(r.excitation_hz, 4)) }<span class="muted">{ format!(" ({} rpm)", sig(60.0 * r.excitation_hz, 4)) }</span></strong>
             <ul class="legend" aria-label="Outputs">{ for legend }</ul>
+        </div>
+    };
+    // The slider's spoken value: the frequency and the first shown output's amplitude.
+    let first_shown = r
+        .probes
+        .iter()
+        .enumerate()
+        .find(|(k, _)| !view.hidden.contains(k));
+    let valuetext = match first_shown {
+        Some((_, p)) => {
+            let value = value_at_cursor(p);
+            let amplitude = value.split(',').next().unwrap_or_default();
+            format!(
+                "{} Hz, {} {amplitude}",
+                sig(r.excitation_hz, 4),
+                output_name(&r.model, p)
+            )
+        }
+        None => format!("{} Hz", sig(r.excitation_hz, 4)),
+    };
+    let sweep = r.model.sweep;
+    let cursor_message = cursor_error
+        .as_ref()
+        .filter(|(_, at)| *at == r.excitation_hz.to_bits())
+        .map(|(text, _)| text.clone());
+    let cursor_controls = html! {
+        <div class="cursor-controls" role="group" aria-label="Excitation frequency">
+            <span class="jumps" aria-hidden="true">{ "peak" }</span>
+            { jump_button("peak-prev", "◂", "Previous peak", "Shift+P", false, Extreme::Peak) }
+            { jump_button("peak-next", "▸", "Next peak", "P", true, Extreme::Peak) }
+            <span class="jumps" aria-hidden="true">{ "notch" }</span>
+            { jump_button("notch-prev", "◂", "Previous notch", "Shift+N", false, Extreme::Notch) }
+            { jump_button("notch-next", "▸", "Next notch", "N", true, Extreme::Notch) }
+            <label class="cursor-typed">{ "f " }
+                <input type="text" id="cursor-hz" inputmode="decimal" size="9" onchange={on_typed}
+                    aria-label="Excitation frequency (Hz, or rpm with “rpm”)" aria-describedby="cursor-hz-error"
+                    aria-invalid={cursor_message.is_some().to_string()}
+                    value={format!("{} Hz", sig(r.excitation_hz, 6))} />
+            </label>
+            <span class="field-error" id="cursor-hz-error" role="status">{ cursor_message.clone().unwrap_or_default() }</span>
         </div>
     };
 
@@ -338,23 +484,29 @@ pub fn ChartView(props: &Props) -> Html {
     html! {
         <div class="chart">
             <div class="chart-controls">
-                <label>{ "quantity " }
+                <label><span class="visually-hidden">{ "quantity" }</span>
                     <select id="quantity" onchange={on_quantity}>
                         <option value="disp" selected={quantity_name == "disp"}>{ "displacement" }</option>
                         <option value="vel" selected={quantity_name == "vel"}>{ "velocity" }</option>
                         <option value="acc" selected={quantity_name == "acc"}>{ "acceleration" }</option>
                     </select>
                 </label>
-                <label><input type="checkbox" id="log-scale" checked={view.log_scale} onchange={on_log} />{ " log amplitude" }</label>
+                <label><input type="checkbox" id="log-scale" checked={view.log_scale} onchange={on_log} />{ " log" }<span class="visually-hidden">{ " amplitude" }</span></label>
+                { cursor_controls }
                 <span class="chart-exports">
                     <button type="button" class="button" id="export-png" onclick={on_png} title="The chart as a PNG, twice the screen's resolution">{ "PNG" }</button>
                     <button type="button" class="button" id="export-csv" onclick={on_csv} title="The response as CSV">{ "CSV" }</button>
                 </span>
             </div>
             <div class="chart-box" ref={box_ref}>
-                <canvas ref={canvas_ref} id="chart-canvas" class="chart-canvas" tabindex="0" role="img"
-                    aria-label="Frequency response: amplitude and phase against frequency. Drag, or use the arrow keys, to move the excitation frequency."
+                <canvas ref={canvas_ref} id="chart-canvas" class="chart-canvas" tabindex="0" role="slider"
+                    aria-label="Excitation frequency on the frequency-response chart"
+                    aria-describedby="chart-keys" aria-orientation="horizontal"
+                    aria-valuemin={sig(sweep.f_min_hz, 6)} aria-valuemax={sig(sweep.f_max_hz, 6)}
+                    aria-valuenow={sig(r.excitation_hz, 6)} aria-valuetext={valuetext}
                     onpointerdown={on_down} onpointermove={on_move} onpointerup={on_up} onpointercancel={on_cancel} onkeydown={on_key} />
+                <p class="chart-note small" id="chart-note" role="status" hidden={note.is_none()}>{ (*note).clone().unwrap_or_default() }</p>
+                <p class="visually-hidden" id="chart-keys">{ "Amplitude and phase against frequency. Drag the cursor, or on the chart: arrow keys step, P and Shift+P go to the next and previous peak, N and Shift+N to the next and previous notch, Home and End to the ends." }</p>
             </div>
             <div class="chart-side">
                 { readout }
@@ -463,6 +615,16 @@ fn AddOutput() -> Html {
     }
 }
 
+/// The natural-frequency marker within 6 px of pointer x, as (mode number, Hz).
+fn hovered_marker(data: &ChartData, g: &ChartGeometry, x: f64) -> Option<(usize, f64)> {
+    data.markers
+        .iter()
+        .map(|&(mode, f)| (mode, f, (g.x_of(f) - x).abs()))
+        .filter(|m| m.2 <= 6.0)
+        .min_by(|a, b| a.2.total_cmp(&b.2))
+        .map(|(mode, f, _)| (mode, f))
+}
+
 /// A pointer on the chart.
 #[derive(Clone, Copy)]
 enum Drag {
@@ -470,5 +632,7 @@ enum Drag {
     /// Moving the cursor.
     Moving,
     /// A finger down at `from` (px) that has not yet shown whether it scrolls or drags.
-    Touch { from: [f64; 2] },
+    Touch {
+        from: [f64; 2],
+    },
 }

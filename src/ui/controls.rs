@@ -71,7 +71,11 @@ pub fn AnimationControls(props: &Props) -> Html {
             Animation::Mode => format!(
                 "largest motion drawn at {} % of the model's size (a mode shape has no size of its own){}",
                 sig(100.0 * LARGEST_MOTION * view.amplitude, 2),
-                if exaggerated { " — parts may seem to pass through each other" } else { "" }
+                if exaggerated {
+                    " — parts may seem to pass through each other"
+                } else {
+                    ""
+                }
             ),
         }
     };

@@ -66,9 +66,12 @@ pub fn Fields(props: &Props) -> Html {
             };
             let control = match &spec.input {
                 Input::Number | Input::Text => {
-                    let text = match error {
-                        Some(e) => e.text.clone(),
-                        None => spec.value.text(),
+                    // A derived value (an inertia from the outline) to four digits: it is
+                    // read, not typed, and 0.10833333333333334 reads as noise.
+                    let text = match (error, spec.value.number()) {
+                        (Some(e), _) => e.text.clone(),
+                        (None, Some(v)) if spec.derived => crate::draw::format::sig(v, 4),
+                        (None, _) => spec.value.text(),
                     };
                     let onchange = Callback::from(move |e: Event| {
                         let input: HtmlInputElement = e.target_unchecked_into();

@@ -111,3 +111,12 @@ pub fn focus_soon(selector: &'static str) {
         0,
     );
 }
+
+/// The computed font size (px) of `element`: the page's text size where it is (16 if unknown).
+pub(crate) fn font_size(element: Option<&web_sys::Element>) -> f64 {
+    element
+        .and_then(|e| web_sys::window()?.get_computed_style(e).ok()?)
+        .and_then(|style| style.get_property_value("font-size").ok())
+        .and_then(|v| v.trim_end_matches("px").parse::<f64>().ok())
+        .unwrap_or(16.0)
+}

@@ -1,5 +1,6 @@
 //! The natural-frequency table: f, ζ, the dominant motion of each mode and the spring that
-//! holds most of its strain energy; a row selects the mode for the animation, and the line
+//! holds most of its strain energy; a row selects the mode for the animation, a frequency moves
+//! the chart's cursor to it, and the line
 //! under the table says which spring to stiffen to raise the selected mode most.
 
 use yew::prelude::*;
@@ -24,8 +25,10 @@ pub fn ModesTable(props: &Props) -> Html {
     let modes = &analysis.modes;
     let advice = crate::draw::advice::missing(&props.results.model, analysis)
         .map(|text| html! { <p class="advice" id="model-advice" role="status">{ text }</p> });
+    let mounts = crate::draw::advice::detached_note(&state.file)
+        .map(|text| html! { <p class="advice" id="mount-advice" role="status">{ text }</p> });
     if modes.is_empty() {
-        return html! { <div class="modes">{ for advice }</div> };
+        return html! { <div class="modes">{ for advice }{ for mounts }</div> };
     }
     let proportional = modes.proportional;
     // Exact damping; with dashpots it arrives a moment after the frequencies.
@@ -60,7 +63,20 @@ pub fn ModesTable(props: &Props) -> Html {
                 _ => "—".to_owned(),
             },
         };
-        let frequency = if modes.rigid[i] { "0 (rigid)".to_owned() } else { sig(modes.frequency_hz(i), 4) };
+        let f_i = modes.frequency_hz(i);
+        // A natural frequency moves the chart's cursor there (its read-out then shows the
+        // response at resonance).
+        let frequency = if modes.rigid[i] {
+            html! { { "0 (rigid)" } }
+        } else {
+            let state = state.clone();
+            let to_cursor = Callback::from(move |_| state.dispatch(Action::SetExcitation(f_i)));
+            html! {
+                <button type="button" class="link-button cursor-to" onclick={to_cursor}
+                    title="Move the chart's cursor to this frequency"
+                    aria-label={format!("Move the cursor to mode {}, {} Hz", i + 1, sig(f_i, 4))}>{ sig(f_i, 4) }</button>
+            }
+        };
         html! {
             <tr class={classes!(selected.then_some("selected"), modes.rigid[i].then_some("rigid"))}
                 data-mode={(i + 1).to_string()}>
@@ -78,6 +94,7 @@ pub fn ModesTable(props: &Props) -> Html {
     html! {
         <div class="modes">
             { for advice }
+            { for mounts }
             <table class="modes-table" id="modes-table" aria-busy={damping.is_none().to_string()}>
                 <thead>
                     <tr><th scope="col">{ "mode" }</th><th scope="col" class="num">{ "f (Hz)" }</th><th scope="col" class="num">{ "ζ" }</th><th scope="col">{ "motion" }</th><th scope="col" title="the spring holding the largest share of the mode's strain energy">{ "most strain in" }</th></tr>

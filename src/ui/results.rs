@@ -7,8 +7,8 @@
 use std::cell::OnceCell;
 use std::rc::Rc;
 
-use crate::draw::cursor::Extreme;
 use crate::doc::{AppState, chart_probes};
+use crate::draw::cursor::Extreme;
 use crate::draw::design::Plan;
 use crate::model::{Model, ModelFile, Probe};
 use crate::solver::{
@@ -225,15 +225,30 @@ impl Results {
             .iter()
             .map(|v| v.map_or(f64::INFINITY, |x| x.norm()))
             .collect();
-        let rows = a.assembly.probe_matrix(&self.model, std::slice::from_ref(probe));
+        let rows = a
+            .assembly
+            .probe_matrix(&self.model, std::slice::from_ref(probe));
         let amplitude = |f: f64| {
-            a.response_at(&self.model, Some(&rows), &[f], response.quantity, Method::Auto)
-                .values
-                .first()
-                .and_then(|v| v.first().copied().flatten())
-                .map_or(f64::INFINITY, |x| x.norm())
+            a.response_at(
+                &self.model,
+                Some(&rows),
+                &[f],
+                response.quantity,
+                Method::Auto,
+            )
+            .values
+            .first()
+            .and_then(|v| v.first().copied().flatten())
+            .map_or(f64::INFINITY, |x| x.norm())
         };
-        crate::draw::cursor::next(&response.frequencies_hz, &values, from_hz, up, kind, amplitude)
+        crate::draw::cursor::next(
+            &response.frequencies_hz,
+            &values,
+            from_hz,
+            up,
+            kind,
+            amplitude,
+        )
     }
 
     /// The damped poles if they are known (always with Rayleigh damping: none), else `None`

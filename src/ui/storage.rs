@@ -97,11 +97,11 @@ fn read(key: &str) -> Option<(Box<crate::model::ModelFile>, crate::doc::Source)>
 /// Where the edited model the student left for another is kept.
 pub const PARKED_KEY: &str = "damperlab.autosave.left";
 
-/// Keeps `state`'s document, which the student is leaving for another model (silently when the
-/// storage refuses: undo still brings it back in this visit).
-pub fn park(state: &AppState) {
+/// Keeps the document the student is leaving for another model (silently when the storage
+/// refuses: undo still brings it back in this visit).
+pub fn park(file: &crate::model::ModelFile, source: &crate::doc::Source) {
     if let Ok(s) = storage() {
-        let _ = s.set_item(PARKED_KEY, &autosave::encode(&state.file, &state.source));
+        let _ = s.set_item(PARKED_KEY, &autosave::encode(file, source));
     }
 }
 
@@ -135,6 +135,10 @@ pub fn set_large_text(on: bool) {
 /// Whether the system asks for reduced motion (then the animation does not start by itself).
 pub fn reduced_motion() -> bool {
     web_sys::window()
-        .and_then(|w| w.match_media("(prefers-reduced-motion: reduce)").ok().flatten())
+        .and_then(|w| {
+            w.match_media("(prefers-reduced-motion: reduce)")
+                .ok()
+                .flatten()
+        })
         .is_some_and(|m| m.matches())
 }

@@ -38,9 +38,11 @@ pub enum Shown {
 }
 
 impl Shown {
-    /// The value as a field shows it; numbers in Rust's shortest round-trip form.
+    /// The value as a field shows it; numbers in Rust's shortest round-trip form, with an
+    /// exponent when they are large or small ("1e12" for a bolted joint, not thirteen digits).
     pub fn text(&self) -> String {
         match self {
+            Shown::Number(v) if *v != 0.0 && !(1e-4..1e6).contains(&v.abs()) => format!("{v:e}"),
             Shown::Number(v) => format!("{v}"),
             Shown::Text(s) | Shown::Choice(s) => s.clone(),
             Shown::Flag(b) => b.to_string(),

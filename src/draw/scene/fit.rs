@@ -71,7 +71,10 @@ pub fn fit(input: &SceneInput, margin: f64, excursion: f64) -> ViewTransform {
     bounds.max = [bounds.max[0] + grow, bounds.max[1] + grow];
     let mut view = ViewTransform::fit(bounds, size, margin);
     let (bw, bh) = (bounds.width().max(1e-9), bounds.height().max(1e-9));
-    let (room_w, room_h) = ((size[0] - 2.0 * margin).max(1.0), (size[1] - 2.0 * margin).max(1.0));
+    let (room_w, room_h) = (
+        (size[0] - 2.0 * margin).max(1.0),
+        (size[1] - 2.0 * margin).max(1.0),
+    );
     for _ in 0..3 {
         let scene = build(&SceneInput {
             view: &view,

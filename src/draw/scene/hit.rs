@@ -1,8 +1,8 @@
 //! Hit-testing of the scene: the element under a screen point, asking the same items that are
 //! drawn, so what is clicked is what is seen.
 
-use super::symbols::{add, mul, norm, sub};
 use super::labels::{font_px, text_box};
+use super::symbols::{add, mul, norm, sub};
 use super::{Item, Prim, Scene, Target};
 use crate::doc::Handle;
 

@@ -100,7 +100,12 @@ pub fn place(scene: &mut Scene, text_px: f64, size: [f64; 2]) {
         .filter(|item| matches!(item.style, Style::Load | Style::Output))
         .filter_map(|item| ink_box(&item.prim))
         .collect();
-    for style in [Style::BodyLabel, Style::LoadLabel, Style::OutputLabel, Style::ShareLabel] {
+    for style in [
+        Style::BodyLabel,
+        Style::LoadLabel,
+        Style::OutputLabel,
+        Style::ShareLabel,
+    ] {
         for item in scene.items.iter_mut().filter(|it| it.style == style) {
             place_one(item, text_px, size, &mut taken);
         }

@@ -70,6 +70,8 @@ pub enum Style {
     DraftLabel,
     /// A spring's share of the selected mode's strain energy, beside it.
     ShareLabel,
+    /// From a mount's point off its body to the body's outline (dashed, a warning).
+    Leader,
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -349,6 +351,21 @@ pub fn build(input: &SceneInput) -> Scene {
         Style::ScaleBar,
         None,
     );
+
+    // A mount off its body: a dashed leader from the point to the body's outline.
+    for d in super::advice::detached_mounts(input.file) {
+        if d.body < input.model.bodies.len() {
+            let end = End::Body(d.body);
+            push(
+                Prim::Polyline(vec![
+                    input.screen(end, d.point),
+                    input.screen(end, d.nearest),
+                ]),
+                Style::Leader,
+                None,
+            );
+        }
+    }
 
     labels::place(&mut s, input.text_px, input.size);
 

@@ -140,7 +140,10 @@ pub fn ModelView(props: &Props) -> Html {
             };
             p.scale = display_scale(&p.file, &p.model, &dofs, &p.motion, s.view.amplitude);
             p.dofs = Some(dofs);
-            let legibility = Legibility::new(font_size(p.canvas.as_ref()), s.large_text);
+            let legibility = Legibility::new(
+                super::font_size(p.canvas.as_ref().map(|c| c.as_ref())),
+                s.large_text,
+            );
             let refit_text = legibility != p.legibility;
             p.legibility = legibility;
             // Another model fits at once; an edit that changes the outline (or a larger
@@ -256,8 +259,8 @@ pub fn ModelView(props: &Props) -> Html {
         use_effect_with((), move |_| {
             let canvas = canvas_ref.cast::<HtmlCanvasElement>();
             let target = canvas.clone();
-            let on_touch = Closure::<dyn FnMut(web_sys::TouchEvent)>::new(
-                move |e: web_sys::TouchEvent| {
+            let on_touch =
+                Closure::<dyn FnMut(web_sys::TouchEvent)>::new(move |e: web_sys::TouchEvent| {
                     let touches = e.touches();
                     let ours = touches.length() >= 2 || {
                         let s = latest.borrow();
@@ -283,8 +286,7 @@ pub fn ModelView(props: &Props) -> Html {
                     if ours {
                         e.prevent_default();
                     }
-                },
-            );
+                });
             let options = web_sys::AddEventListenerOptions::new();
             options.set_passive(false);
             if let Some(c) = &canvas {
@@ -561,18 +563,11 @@ pub fn animated_motion(s: &AppState, results: &Results, dofs: &DofMap) -> Vec<C6
         (Animation::Mode, Some(_)) => shape(s.view.mode),
         (Animation::Forced, Some(_)) => match results.forced.as_ref() {
             Some(sol) if !sol.resonant_modes.is_empty() => shape(sol.resonant_modes[0]),
-            Some(sol) if !sol.singular && sol.x.len() == dofs.len() => sol.x.iter().copied().collect(),
+            Some(sol) if !sol.singular && sol.x.len() == dofs.len() => {
+                sol.x.iter().copied().collect()
+            }
             _ => Vec::new(),
         },
         _ => Vec::new(),
     }
-}
-
-/// The computed font size (px) of `element` (the page's text size where the canvas is).
-fn font_size(element: Option<&HtmlCanvasElement>) -> f64 {
-    element
-        .and_then(|e| web_sys::window()?.get_computed_style(e).ok()?)
-        .and_then(|style| style.get_property_value("font-size").ok())
-        .and_then(|v| v.trim_end_matches("px").parse::<f64>().ok())
-        .unwrap_or(16.0)
 }
