@@ -233,9 +233,14 @@ pub fn GlassBox(props: &Props) -> Html {
     }
     {
         let (shown, ui) = (shown.clone(), ui.clone());
+        let body_ref = body_ref.clone();
         use_effect_with(
-            (Rc::as_ptr(&shown) as usize, *size),
-            move |&(_, (_, _, dpr))| {
+            (Rc::as_ptr(&shown) as usize, *size, state.large_text),
+            move |&(_, (_, _, dpr), large)| {
+                let legibility = crate::draw::canvas::Legibility::new(
+                    super::font_size(body_ref.cast::<web_sys::Element>().as_ref()),
+                    large,
+                );
                 let document = web_sys::window().and_then(|w| w.document());
                 let canvas = |id: &str| -> Option<HtmlCanvasElement> {
                     let c: HtmlCanvasElement =
@@ -248,10 +253,10 @@ pub fn GlassBox(props: &Props) -> Html {
                     })
                 };
                 if let (Some(bars), Some(c)) = (&shown.bars, canvas("periodic-harmonics")) {
-                    let _ = draw_harmonics(&c, bars, dpr);
+                    let _ = draw_harmonics(&c, bars, dpr, legibility);
                 }
                 if let (Some(period), Some(c)) = (&shown.period, canvas("periodic-period")) {
-                    let _ = draw_period(&c, period, dpr);
+                    let _ = draw_period(&c, period, dpr, legibility);
                 }
                 if let Some(selector) = ui.borrow_mut().refocus.take()
                     && let Some(el) = document
