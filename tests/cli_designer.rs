@@ -428,3 +428,114 @@ fn runup_bad_arguments() {
     assert_eq!(code, 2);
     assert!(err.contains("cannot read"), "{err}");
 }
+
+/// The page's before-and-after figures are the command line's: the designer's plan on the
+/// block (the paper's rule, vertical mode, 5 %), compared by [`damperlab::draw::design::effects`]
+/// on the page's default output, equal `design-damper`'s `reduction_at_target` and `band_hz`.
+#[test]
+fn the_page_and_the_command_line_report_the_same_effect() {
+    use damperlab::doc::Designer;
+    use damperlab::draw::design::{default_output, effects, plan};
+    use damperlab::model::{Model, ModelFile};
+    use damperlab::solver::Analysis;
+
+    let text = std::fs::read_to_string("models/paper-block.json").unwrap();
+    let file = ModelFile::from_json(&text).unwrap();
+    let model = Model::check(&file).unwrap();
+    let before = Analysis::new(&model).unwrap();
+    let d = Designer {
+        open: true,
+        ..Designer::default()
+    };
+    let p = plan(&d, &file, &model, &before, 5.0).unwrap();
+    let damped = Model::check(&p.file).unwrap();
+    let after = Analysis::new(&damped).unwrap();
+    let probes = damperlab::doc::chart_probes(&model);
+    let k = default_output(&probes, Some(p.request.body), p.request.direction_deg);
+    assert_eq!(probes[k].label, "block top, vertical");
+    let target = p.design.target_frequency_hz;
+    let page = effects(
+        (&model, &before),
+        (&damped, &after),
+        &probes[k],
+        target,
+        target,
+    )
+    .unwrap();
+
+    let v = design(&[
+        "--mode",
+        &p.design.mode.to_string(),
+        "--output",
+        "block@0,0.1:y",
+    ]);
+    let close = |a: f64, b: f64| (a - b).abs() <= 1e-12 * b.abs().max(1e-300);
+    let reduction = v["reduction_at_target"].as_f64().unwrap();
+    assert!(
+        close(page.at.reduction().unwrap(), reduction),
+        "{:?} vs {reduction}",
+        page.at
+    );
+    assert!(reduction >= 0.95, "{reduction}");
+    let band = page.band.unwrap().unwrap();
+    let (low, high) = (
+        v["band_hz"][0].as_f64().unwrap(),
+        v["band_hz"][1].as_f64().unwrap(),
+    );
+    assert!(
+        close(band.low_hz(), low) && close(band.high_hz(), high),
+        "{band:?} vs {low}..{high}"
+    );
+
+    // Mistuned by 10 % on k_d, the page's damper is the solver's `mistune`: the reduction at the
+    // target falls (an undamped damper works only at its own frequency).
+    let off = plan(
+        &Designer {
+            mistune: 1.1,
+            ..d.clone()
+        },
+        &file,
+        &model,
+        &before,
+        5.0,
+    )
+    .unwrap();
+    let off_model = Model::check(&off.file).unwrap();
+    let off_after = Analysis::new(&off_model).unwrap();
+    let mistuned = effects(
+        (&model, &before),
+        (&off_model, &off_after),
+        &probes[k],
+        target,
+        target,
+    )
+    .unwrap();
+    let detuned = mistuned.at.reduction().unwrap();
+    assert!(detuned < reduction - 0.01, "{detuned} vs {reduction}");
+    // On the speed instead: the damper as designed, compared 10 % above the target.
+    let fast = plan(
+        &Designer {
+            mistune: 1.1,
+            mistune_speed: true,
+            ..d
+        },
+        &file,
+        &model,
+        &before,
+        5.0,
+    )
+    .unwrap();
+    assert_eq!(fast.file, p.file);
+    assert!(close(fast.compare_hz, 1.1 * target));
+    // There the damper's upper peak is near: the response is worse than without it.
+    let off_speed = effects(
+        (&model, &before),
+        (&damped, &after),
+        &probes[k],
+        target,
+        fast.compare_hz,
+    )
+    .unwrap();
+    let r = off_speed.at.reduction().unwrap();
+    assert!(r < 0.0, "{r}");
+}

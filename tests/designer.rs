@@ -172,19 +172,20 @@ fn adding_a_damper_is_one_step_and_keeps_the_model_before_as_baseline() {
     let (file, model, a) = open("paper-block");
     let p = plan(&designer(), &file, &model, &a, 5.0).unwrap();
     let added = s
-        .apply(Action::AddDynamicDamper(Box::new(p.file.clone())))
+        .apply(Action::AddDynamicDamper(Box::new(p.file.clone()), 6.0))
         .unwrap();
     assert_eq!(added.file.bodies.len(), 2);
     assert_eq!(added.history.undo.len(), s.history.undo.len() + 1);
     let baseline = added.baseline.as_ref().unwrap();
     assert_eq!(*baseline.file, *s.file);
     assert_eq!(baseline.label, "before the damper");
+    assert_eq!(baseline.target_hz, Some(6.0));
     let undone = added.apply(Action::Undo).unwrap();
     assert_eq!(undone.file, s.file, "undo removes the damper");
     // Present mode refuses it.
     let locked = s.apply(Action::SetPresent(true)).unwrap();
     let refused = locked
-        .apply(Action::AddDynamicDamper(Box::new(p.file)))
+        .apply(Action::AddDynamicDamper(Box::new(p.file), 6.0))
         .unwrap();
     assert_eq!(refused.file, locked.file);
     // Settings are brought into range.

@@ -33,8 +33,12 @@ pub struct Designer {
     pub mass_ratio: f64,
     /// Den Hartog's optimum (a damped damper) rather than the paper's rule (undamped).
     pub den_hartog: bool,
-    /// The damper's spring as designed times this factor (0.8 to 1.2): a mistuned damper.
+    /// The mistuning factor (0.8 to 1.2): on the damper's spring as designed (a mistuned
+    /// damper), or with `mistune_speed` on the machine's speed (the damper as designed, the
+    /// machine run off the target).
     pub mistune: f64,
+    /// The mistuning slider acts on the machine's speed rather than on k_d.
+    pub mistune_speed: bool,
     /// The chart output whose reduction and band are reported, by index in the chart's list.
     pub output: Option<usize>,
 }
@@ -55,6 +59,7 @@ impl Default for Designer {
             mass_ratio: DEFAULT_MASS_RATIO,
             den_hartog: false,
             mistune: 1.0,
+            mistune_speed: false,
             output: None,
         }
     }
@@ -89,4 +94,7 @@ pub struct Baseline {
     pub file: Rc<ModelFile>,
     /// "before the damper", "pinned at 10:42" — how the legend names it.
     pub label: String,
+    /// The frequency (Hz) the before-and-after figures are taken at: the added damper's target,
+    /// or the chart's cursor when the baseline was pinned.
+    pub target_hz: Option<f64>,
 }

@@ -126,6 +126,8 @@ pub struct View {
     pub log_scale: bool,
     /// Outputs hidden from the chart, by index in [`chart_probes`].
     pub hidden: Vec<usize>,
+    /// The sweep player is running the excitation frequency through the range.
+    pub sweeping: bool,
 }
 
 impl View {
@@ -284,6 +286,8 @@ pub enum Action {
     SelectMode(usize),
     SetAnimation(Animation),
     SetPlaying(bool),
+    /// The sweep player starts or stops running the excitation through the range.
+    SetSweeping(bool),
     SetAmplitude(f64),
     SetExcitation(f64),
     SetQuantity(Quantity),
@@ -300,10 +304,11 @@ pub enum Action {
         at: [f64; 2],
     },
     /// Put a designed dynamic damper into the model (one undo step); the model before it
-    /// becomes the chart's baseline.
-    AddDynamicDamper(Box<ModelFile>),
-    /// Keep the current model as the chart's baseline.
-    PinBaseline(String),
+    /// becomes the chart's baseline, compared at the damper's target frequency (Hz).
+    AddDynamicDamper(Box<ModelFile>, f64),
+    /// Keep the current model as the chart's baseline, labelled, compared at a frequency (Hz):
+    /// the chart's cursor when it was pinned.
+    PinBaseline(String, f64),
     ClearBaseline,
     /// A message from the page itself (storage unavailable, a file that could not be read).
     Notify(Notice),
@@ -587,6 +592,7 @@ impl AppState {
             Action::SelectMode(i) => next.view.mode = i,
             Action::SetAnimation(a) => next.view.animation = a,
             Action::SetPlaying(p) => next.view.playing = p,
+            Action::SetSweeping(on) => next.view.sweeping = on,
             Action::SetAmplitude(a) => {
                 if !a.is_finite() {
                     return None;
@@ -631,7 +637,7 @@ impl AppState {
                     next.tool = Tool::Select;
                 }
             }
-            Action::AddDynamicDamper(file) => {
+            Action::AddDynamicDamper(file, target_hz) => {
                 if self.present {
                     next.status = Some(present_refusal());
                 } else {
@@ -641,6 +647,7 @@ impl AppState {
                         done.baseline = Some(Baseline {
                             file: before,
                             label: "before the damper".to_owned(),
+                            target_hz: Some(target_hz),
                         });
                         // The damper is now a part of the model; a next one starts afresh.
                         done.designer = Designer {
@@ -649,16 +656,18 @@ impl AppState {
                             at: None,
                             target: DesignTarget::Mode(0),
                             mistune: 1.0,
+                            output: None,
                             ..self.designer.clone()
                         };
                     }
                     return Some(done);
                 }
             }
-            Action::PinBaseline(label) => {
+            Action::PinBaseline(label, at_hz) => {
                 next.baseline = Some(Baseline {
                     file: self.file.clone(),
                     label,
+                    target_hz: Some(at_hz).filter(|f| f.is_finite() && *f > 0.0),
                 })
             }
             Action::ClearBaseline => next.baseline = None,
@@ -934,6 +943,7 @@ fn default_view(model: &Model) -> View {
         quantity: Quantity::Displacement,
         log_scale: true,
         hidden: Vec::new(),
+        sweeping: false,
     }
 }
 

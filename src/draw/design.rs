@@ -2,15 +2,15 @@
 //! damper acts, what it cures, the design the solver sizes (physics.md § 8), the model with the
 //! damper added (mistuned as the slider says), and every number the panel shows with the
 //! reason for it, one line each, plus the warnings a student needs (a point that barely moves,
-//! modes so close that the target is ambiguous).
-
-use std::f64::consts::TAU;
+//! modes so close that the target is ambiguous); and what the damper does to one output,
+//! before and after, as [`crate::solver::effect`] computes it for the page and the CLI alike.
 
 use super::format::{sig, with_unit};
 use crate::doc::{DesignTarget, Designer};
-use crate::model::{Model, ModelFile, Shape};
+use crate::model::{Axis, Model, ModelFile, Probe, Shape};
 use crate::solver::{
-    Analysis, DamperDesign, DamperRequest, Target, Tuning, add_damper, design_damper,
+    Analysis, Band, Comparison, DamperDesign, DamperRequest, Edge, Effect, Target, Tuning,
+    add_damper, design_damper, mistune,
 };
 
 /// One line of the designer's read-out: what, its value, and why it is so.
@@ -26,8 +26,11 @@ pub struct Line {
 pub struct Plan {
     pub request: DamperRequest,
     pub design: DamperDesign,
-    /// The model with the damper added, its spring scaled by the mistuning factor.
+    /// The model with the damper added, mistuned as the slider says ([`mistune`]).
     pub file: ModelFile,
+    /// Where the before-and-after figures are taken: the design's target frequency (Hz) times
+    /// the speed's mistuning factor (1 unless the slider acts on the speed).
+    pub compare_hz: f64,
     pub lines: Vec<Line>,
     pub warnings: Vec<String>,
 }
@@ -183,8 +186,9 @@ pub fn plan(
     };
     let design = design_damper(model, &analysis.assembly, &analysis.modes, &request, tuning)
         .map_err(|e| e.to_string())?;
-    let mut mistuned = design.clone();
-    mistuned.stiffness *= d.mistune;
+    let spring_factor = if d.mistune_speed { 1.0 } else { d.mistune };
+    let speed_factor = if d.mistune_speed { d.mistune } else { 1.0 };
+    let mistuned = mistune(&design, spring_factor).map_err(|e| e.to_string())?;
     let (damped, _) = add_damper(file, model, &request, &mistuned);
 
     let machine: f64 = model.bodies.iter().map(|b| b.mass).sum();
@@ -255,7 +259,6 @@ pub fn plan(
             with_unit(machine, "kg")
         ),
     });
-    let omega_d = design.tuned_frequency_hz * TAU;
     lines.push(Line {
         what: "damper frequency f_d".to_owned(),
         value: hz_rpm(design.tuned_frequency_hz),
@@ -272,12 +275,13 @@ pub fn plan(
     });
     lines.push(Line {
         what: "spring k_d".to_owned(),
-        value: with_unit(design.stiffness * d.mistune, "N/m"),
-        why: if (d.mistune - 1.0).abs() > 1e-12 {
+        value: with_unit(mistuned.stiffness, "N/m"),
+        why: if spring_factor != 1.0 {
             format!(
-                "m_d (2π f_d)² = {} N/m, mistuned × {}",
-                sig(design.mass * omega_d * omega_d, 4),
-                sig(d.mistune, 3)
+                "m_d (2π f_d)² = {} N/m, mistuned × {}: the damper now sits at {}",
+                sig(design.stiffness, 4),
+                sig(spring_factor, 3),
+                hz_rpm(mistuned.tuned_frequency_hz)
             )
         } else {
             "m_d (2π f_d)²".to_owned()
@@ -291,10 +295,20 @@ pub fn plan(
                 why: "Den Hartog's optimum √(3μ / 8(1 + μ)³), against the mode's frequency"
                     .to_owned(),
             });
+            let across = design.rayleigh.across_spring;
             lines.push(Line {
                 what: "dashpot c_d".to_owned(),
                 value: with_unit(design.damping, "N·s/m"),
-                why: "2 ζ_d m_d ω: the two peaks beside the target come out equal".to_owned(),
+                why: if across > 0.0 {
+                    format!(
+                        "Den Hartog's c_opt = 2 ζ_d m_d ω_{} = {} less the β k_d = {} the model's Rayleigh damping already puts across the spring",
+                        design.mode,
+                        with_unit(design.optimal_damping, "N·s/m"),
+                        with_unit(across, "N·s/m")
+                    )
+                } else {
+                    format!("2 ζ_d m_d ω_{}: the two peaks beside the target come out equal", design.mode)
+                },
             });
         }
         None => lines.push(Line {
@@ -305,16 +319,31 @@ pub fn plan(
         }),
     }
     if model.alpha > 0.0 || model.beta > 0.0 {
-        let zeta = model.alpha / (2.0 * omega_d) + model.beta * omega_d / 2.0;
+        let r = mistuned.rayleigh;
         lines.push(Line {
             what: "Rayleigh damping on it".to_owned(),
-            value: format!("ζ ≈ {} %", sig(100.0 * zeta, 3)),
-            why: "C = αM + βK acts on the damper's mass and spring too: α/(2ω_d) + βω_d/2"
-                .to_owned(),
+            value: format!("ζ ≈ {} %", sig(100.0 * r.zeta, 3)),
+            why: format!(
+                "C = αM + βK acts on the damper too: β k_d = {} across its spring, α m_d = {} to ground (ζ = α/(2ω_d) + βω_d/2). {}",
+                with_unit(r.across_spring, "N·s/m"),
+                with_unit(r.to_ground, "N·s/m"),
+                if d.den_hartog {
+                    "The design counts β k_d in its dashpot, so the damping across the spring is Den Hartog's; α m_d it leaves as it is."
+                } else {
+                    "The paper's rule takes the damper as undamped: this damping keeps the response at f_d from falling to zero."
+                }
+            ),
         });
     }
 
     let mut warnings = Vec::new();
+    if design.rayleigh_exceeds_optimum() {
+        warnings.push(format!(
+            "The model's Rayleigh β alone puts {} across the damper's spring, more than Den Hartog's optimum {}: no dashpot is added, and the damper is more damped than his design.",
+            with_unit(design.rayleigh.across_spring, "N·s/m"),
+            with_unit(design.optimal_damping, "N·s/m")
+        ));
+    }
     if design.modal_mass > BARELY * machine {
         warnings.push(format!(
             "The point barely moves in mode {}: its effective mass is {} times the machine's, so the damper needs {}. Choose a point or direction that moves more in this mode.",
@@ -355,10 +384,12 @@ pub fn plan(
             sig(sweep.f_max_hz, 4)
         ));
     }
+    let compare_hz = design.target_frequency_hz * speed_factor;
     Ok(Plan {
         request,
         design,
         file: damped,
+        compare_hz,
         lines,
         warnings,
     })
@@ -371,4 +402,81 @@ fn join(modes: &[usize]) -> String {
         [one] => one.clone(),
         [rest @ .., last] => format!("{} and {last}", rest.join(", ")),
     }
+}
+
+/// The before-and-after figures for one output: the comparison at a frequency and the
+/// effective band around the target, both by [`Effect`] (the numbers `design-damper` prints).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Effects {
+    pub output: String,
+    /// The target the band is searched around (Hz).
+    pub target_hz: f64,
+    /// The output before and after where it is compared (the target, or the speed mistuned).
+    pub at: Comparison,
+    /// The band, `None` when the damper does not halve the response there; or why it is not
+    /// known.
+    pub band: Result<Option<Band>, String>,
+}
+
+/// Compares `probe` (of the `after` model) in `before` and `after`: at `compare_hz`, and the band
+/// around `target_hz`, searched within the sweep widened to hold the target (as the CLI does).
+pub fn effects(
+    before: (&Model, &Analysis),
+    after: (&Model, &Analysis),
+    probe: &Probe,
+    target_hz: f64,
+    compare_hz: f64,
+) -> Result<Effects, String> {
+    let effect = Effect::new(before, after, probe).map_err(|e| e.to_string())?;
+    let s = after.0.sweep;
+    let range = (s.f_min_hz.min(target_hz), s.f_max_hz.max(target_hz));
+    Ok(Effects {
+        output: probe.label.clone(),
+        target_hz,
+        at: effect.at(compare_hz),
+        band: effect
+            .band_within(target_hz, range)
+            .map_err(|e| e.to_string()),
+    })
+}
+
+/// The chart output whose figures the designer reports when none is chosen: the first on the
+/// host body along the global axis nearest the damper's direction, else the first on the host,
+/// else the first.
+pub fn default_output(probes: &[Probe], host: Option<usize>, direction_deg: f64) -> usize {
+    let (s, c) = direction_deg.to_radians().sin_cos();
+    let axis = if c.abs() >= s.abs() { Axis::X } else { Axis::Y };
+    let on_host = |p: &&Probe| Some(p.body) == host;
+    probes
+        .iter()
+        .position(|p| on_host(&p) && p.axis == axis)
+        .or_else(|| probes.iter().position(|p| on_host(&p)))
+        .unwrap_or(0)
+}
+
+/// "98.7 % (37.8 dB)", or why there is no figure.
+pub fn reduction_text(c: &Comparison) -> String {
+    match (c.reduction(), c.reduction_db()) {
+        (Some(r), Some(db)) => format!("{} % ({} dB)", sig(100.0 * r, 3), sig(db, 3)),
+        (Some(r), None) => format!("{} %: the output stands still", sig(100.0 * r, 3)),
+        (None, _) if c.after.is_none() => {
+            "none: the response with the damper is unbounded here (an undamped resonance)"
+                .to_owned()
+        }
+        (None, _) => "none: the output does not move without the damper".to_owned(),
+    }
+}
+
+/// "5.71 Hz (342.6 rpm) to 6.32 Hz (379.2 rpm), 0.61 Hz (36.6 rpm) wide".
+pub fn band_text(b: &Band) -> String {
+    let edge = |e: Edge, beyond: &str| match e {
+        Edge::Crossing(f) => hz_rpm(f),
+        Edge::RangeEnd(f) => format!("{beyond}{} (the range's end)", hz_rpm(f)),
+    };
+    format!(
+        "{} to {}, {} wide",
+        edge(b.low, "≤ "),
+        edge(b.high, "≥ "),
+        hz_rpm(b.width_hz())
+    )
 }

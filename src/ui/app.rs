@@ -19,11 +19,13 @@ use super::header::{Header, download};
 use super::model_view::ModelView;
 use super::modes_table::ModesTable;
 use super::properties::Properties;
-use super::results::{Refined, Results, ResultsKey, compare, compute, refine};
+use super::results::{
+    Compared, Computed, EffectsView, Refined, Results, ResultsKey, compare, compute, refine,
+};
 use super::toolbar::Toolbar;
 use super::{share, storage, telemetry};
 use crate::doc::{Action, DesignTarget, Notice, Offer, Source, autosave};
-use crate::draw::design::plan;
+use crate::draw::design::{Plan, default_output, effects, plan};
 use crate::solver::{Harmonic, Method};
 
 /// Whether a key event is aimed at a text field, whose own undo it must not take.
@@ -219,9 +221,21 @@ pub fn App() -> Html {
         .unwrap_or_else(|| computed.response.clone());
 
     // The damper designer's plan, and the other models the chart compares with.
+    // While the sweep player runs the cursor, a design for the cursor holds the frequency it
+    // had when the sweep started (no redesign per frame); a mistuned speed does not change the
+    // design either.
+    let held = use_mut_ref(|| excitation);
+    if !state.view.sweeping {
+        *held.borrow_mut() = excitation;
+    }
+    let design_cursor = *held.borrow();
     let plan = {
-        let (computed, designer, file) =
-            (computed.clone(), state.designer.clone(), state.file.clone());
+        let (computed, file) = (computed.clone(), state.file.clone());
+        let mut designer = state.designer.clone();
+        if designer.mistune_speed {
+            designer.mistune = 1.0;
+        }
+        let excitation = design_cursor;
         let cursor = matches!(designer.target, DesignTarget::Cursor).then(|| excitation.to_bits());
         use_memo((computed.revision, designer.clone(), cursor), move |_| {
             if !designer.open {
@@ -272,6 +286,50 @@ pub fn App() -> Html {
         })
     };
 
+    // The before-and-after figures: of the designed damper while the designer shows one, else
+    // of the current model against the baseline; computed when those change, never per frame.
+    let effects = {
+        let (plan, preview, baseline, computed, base) = (
+            plan.clone(),
+            preview.clone(),
+            baseline.clone(),
+            computed.clone(),
+            state.baseline.clone(),
+        );
+        let (output, direction, speed) = (
+            state.designer.output,
+            state.designer.direction_deg,
+            state
+                .designer
+                .mistune_speed
+                .then_some(state.designer.mistune),
+        );
+        let poles = refined.as_ref().map(|r| r.poles.clone());
+        use_memo(
+            (
+                Rc::as_ptr(&plan) as usize,
+                Rc::as_ptr(&preview) as usize,
+                Rc::as_ptr(&baseline) as usize,
+                output,
+                direction.to_bits(),
+                speed.map(f64::to_bits),
+                poles.is_some(),
+            ),
+            move |_| {
+                effects_view(
+                    &computed,
+                    &plan,
+                    &preview,
+                    &baseline,
+                    base.as_ref(),
+                    output,
+                    direction,
+                    poles,
+                )
+            },
+        )
+    };
+
     let results = Results {
         key: ResultsKey {
             revision: computed.revision,
@@ -281,6 +339,7 @@ pub fn App() -> Html {
             plan: Rc::as_ptr(&plan) as usize,
             preview: Rc::as_ptr(&preview) as usize,
             baseline: Rc::as_ptr(&baseline) as usize,
+            effects: Rc::as_ptr(&effects) as usize,
         },
         model: computed.model.clone(),
         analysis: computed.analysis.clone(),
@@ -295,6 +354,7 @@ pub fn App() -> Html {
         plan: plan.clone(),
         preview: preview.clone(),
         baseline: baseline.clone(),
+        effects: effects.clone(),
     };
 
     // Autosave: a while after the last edit, and when a drag ends.
@@ -620,4 +680,68 @@ fn about(name: Option<&str>, description: Option<&str>) -> Html {
         },
         _ => html! { <p class="about" id="model-about" aria-label={label}>{ text.to_owned() }</p> },
     }
+}
+
+/// The designer's before-and-after figures ([`EffectsView`]): the plan's damper against the
+/// current model, else the current model against the baseline at its target frequency.
+#[allow(clippy::too_many_arguments)]
+fn effects_view(
+    computed: &Computed,
+    plan: &Option<Result<Plan, String>>,
+    preview: &Option<Compared>,
+    baseline: &Option<Compared>,
+    base: Option<&crate::doc::Baseline>,
+    output: Option<usize>,
+    direction_deg: f64,
+    poles: Option<Rc<crate::solver::DampedPoles>>,
+) -> Option<EffectsView> {
+    let a = computed.analysis.as_ref().as_ref().ok()?;
+    let (model, probes) = (&*computed.model, &computed.probes);
+    let pick = |host: Option<usize>| {
+        output
+            .filter(|&k| k < probes.len())
+            .unwrap_or_else(|| default_output(probes, host, direction_deg))
+    };
+    if let (Some(Ok(p)), Some(c)) = (plan, preview) {
+        let k = pick(Some(p.request.body));
+        let effects = effects(
+            (model, a),
+            (&c.model, &c.analysis),
+            probes.get(k)?,
+            p.design.target_frequency_hz,
+            p.compare_hz,
+        );
+        return Some(EffectsView {
+            preview: true,
+            output: k,
+            effects,
+        });
+    }
+    let (target, c) = (base?.target_hz?, baseline.as_ref()?);
+    let heaviest = (0..model.bodies.len())
+        .max_by(|&i, &j| model.bodies[i].mass.total_cmp(&model.bodies[j].mass));
+    let k = pick(heaviest);
+    // The current analysis with its damped poles, when they are known, for the band's grid.
+    let completed;
+    let after = match poles {
+        Some(p) if a.poles.is_none() => {
+            completed = crate::solver::Analysis {
+                poles: Some((*p).clone()),
+                ..a.clone()
+            };
+            &completed
+        }
+        _ => a,
+    };
+    Some(EffectsView {
+        preview: false,
+        output: k,
+        effects: effects(
+            (&c.model, &c.analysis),
+            (model, after),
+            probes.get(k)?,
+            target,
+            target,
+        ),
+    })
 }

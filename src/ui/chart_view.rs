@@ -96,7 +96,7 @@ pub fn ChartView(props: &Props) -> Html {
                     cursor,
                 )
                 .with_periodic_loads(&results.model)
-                .with_comparisons(&comparisons, &hidden, None),
+                .with_comparisons(&comparisons, &hidden, band(&results)),
             )
         })
     };
@@ -461,6 +461,22 @@ fn AddOutput() -> Html {
             }
         </form>
     }
+}
+
+/// The dynamic damper's effective band to shade (Hz), from the designer's figures.
+fn band(r: &Results) -> Option<(f64, f64)> {
+    let b = r
+        .effects
+        .as_ref()
+        .as_ref()?
+        .effects
+        .as_ref()
+        .ok()?
+        .band
+        .as_ref()
+        .ok()?
+        .as_ref()?;
+    Some((b.low_hz(), b.high_hz()))
 }
 
 /// A pointer on the chart.

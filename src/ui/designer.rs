@@ -11,7 +11,7 @@ use super::StateHandle;
 use super::results::Results;
 use crate::doc::designer::{MASS_RATIO_RANGE, MISTUNE_RANGE};
 use crate::doc::{Action, DesignTarget, Designer, Tool};
-use crate::draw::design::{hz_rpm, parse_speed};
+use crate::draw::design::{band_text, hz_rpm, parse_speed, reduction_text};
 use crate::draw::format::sig;
 
 #[derive(Properties, PartialEq)]
@@ -43,6 +43,7 @@ pub fn DesignerPanel(props: &Props) -> Html {
                 <h2 id="designer-heading">{ "Dynamic damper" }</h2>
                 <p class="small muted">{ "Size a mass on a spring that stills the machine at an unwanted frequency, see it on the chart before adding it." }</p>
                 <button type="button" class="button" id="designer-open" onclick={open}>{ "Design a dynamic damper…" }</button>
+                { effects_block(&props.results, &state, false) }
             </section>
         };
     }
@@ -131,20 +132,22 @@ pub fn DesignerPanel(props: &Props) -> Html {
     };
     let add = {
         let state = state.clone();
-        let file = plan.and_then(|p| p.as_ref().ok()).map(|p| p.file.clone());
+        let file = plan
+            .and_then(|p| p.as_ref().ok())
+            .map(|p| (p.file.clone(), p.design.target_frequency_hz));
         Callback::from(move |_| {
             if let Some(f) = &file {
-                state.dispatch(Action::AddDynamicDamper(Box::new(f.clone())));
+                state.dispatch(Action::AddDynamicDamper(Box::new(f.0.clone()), f.1));
             }
         })
     };
     let pin = {
-        let state = state.clone();
+        let (state, excitation) = (state.clone(), r.excitation_hz);
         Callback::from(move |_| {
-            state.dispatch(Action::PinBaseline(format!(
-                "pinned (revision {})",
-                state.revision
-            )))
+            state.dispatch(Action::PinBaseline(
+                format!("pinned (revision {})", state.revision),
+                excitation,
+            ))
         })
     };
     let clear = {
@@ -201,7 +204,7 @@ pub fn DesignerPanel(props: &Props) -> Html {
             <table class="designer-numbers" id="designer-numbers">
                 <tbody>
                     { for p.lines.iter().map(|l| html! {
-                        <tr><th scope="row">{ l.what.clone() }</th><td class="num">{ l.value.clone() }</td><td class="why">{ l.why.clone() }</td></tr>
+                        <tr id={l.what.starts_with("Rayleigh").then_some("designer-rayleigh")}><th scope="row">{ l.what.clone() }</th><td class="num">{ l.value.clone() }</td><td class="why">{ l.why.clone() }</td></tr>
                     }) }
                 </tbody>
             </table>
@@ -280,7 +283,13 @@ pub fn DesignerPanel(props: &Props) -> Html {
                         onchange={on_change(|d, _| d.den_hartog = false)} />{ " the paper's rule (undamped, k = m ω²)" }</label>
                     <label class="check"><input type="radio" name="designer-tuning" id="designer-tuning-den-hartog" checked={shown.den_hartog}
                         onchange={on_change(|d, _| d.den_hartog = true)} />{ " Den Hartog's optimum (with a dashpot)" }</label>
-                    <label>{ "mistuning of k_d " }
+                    <label>{ "mistune " }
+                        <select id="designer-mistune-on" onchange={on_select(|d, v| d.mistune_speed = v == "speed")}>
+                            <option value="spring" selected={!shown.mistune_speed}>{ "the damper's spring k_d" }</option>
+                            <option value="speed" selected={shown.mistune_speed}>{ "the machine's speed" }</option>
+                        </select>
+                    </label>
+                    <label>{ "by " }
                         <input type="range" id="designer-mistune" min={format!("{}", (MISTUNE_RANGE.0 - 1.0) * 100.0)} max={format!("{}", (MISTUNE_RANGE.1 - 1.0) * 100.0)} step="1"
                             value={format!("{}", (shown.mistune - 1.0) * 100.0)} oninput={on_input(|d, v| if let Ok(p) = v.parse::<f64>() { d.mistune = 1.0 + p / 100.0 })}
                             aria-valuetext={format!("{:+} %", ((shown.mistune - 1.0) * 100.0).round())} />
@@ -290,6 +299,7 @@ pub fn DesignerPanel(props: &Props) -> Html {
             </div>
             { warnings }
             { numbers }
+            { effects_block(r, &state, shown.den_hartog) }
             <p class="small muted">{ "The chart shows the response with this damper dotted over the current one; a baseline, if any, in grey under it." }</p>
             <div class="button-row">
                 <button type="button" class="button primary" id="designer-add" onclick={add}
@@ -301,5 +311,83 @@ pub fn DesignerPanel(props: &Props) -> Html {
                 }
             </div>
         </section>
+    }
+}
+
+/// The before-and-after figures for the chosen output: the reduction where it is compared and
+/// the effective band (shaded on the chart), of the preview or against the baseline; with the
+/// output to report on, and while designing, what the mistuning slider shows.
+fn effects_block(r: &Results, state: &StateHandle, den_hartog: bool) -> Html {
+    let Some(view) = r.effects.as_ref() else {
+        return html! {};
+    };
+    let d = &state.designer;
+    let on_output = {
+        let state = state.clone();
+        Callback::from(move |e: Event| {
+            let s: HtmlSelectElement = e.target_unchecked_into();
+            let mut next = state.designer.clone();
+            next.output = s.value().parse().ok();
+            state.dispatch(Action::SetDesigner(next));
+        })
+    };
+    let body = match &view.effects {
+        Ok(e) => {
+            let c = &e.at;
+            let (band, low, high) = match &e.band {
+                Ok(Some(b)) => (band_text(b), sig(b.low_hz(), 6), sig(b.high_hz(), 6)),
+                Ok(None) => (
+                    "none: the damper does not halve the response at the target".to_owned(),
+                    String::new(),
+                    String::new(),
+                ),
+                Err(why) => (format!("not known: {why}"), String::new(), String::new()),
+            };
+            let at = if view.preview && d.mistune_speed && (d.mistune - 1.0).abs() > 1e-9 {
+                format!(
+                    "{}, the target {} × {}",
+                    hz_rpm(c.frequency_hz),
+                    hz_rpm(e.target_hz),
+                    sig(d.mistune, 3)
+                )
+            } else {
+                hz_rpm(c.frequency_hz)
+            };
+            html! {
+                <dl class="designer-effect-figures">
+                    <dt>{ format!("reduction at {at}") }</dt>
+                    <dd id="designer-reduction" data-reduction={c.reduction().map(|v| v.to_string()).unwrap_or_default()}>{ reduction_text(c) }</dd>
+                    <dt>{ "effective band (|after| ≤ ½ |before|, shaded on the chart)" }</dt>
+                    <dd id="designer-band" data-low-hz={low} data-high-hz={high}>{ band }</dd>
+                </dl>
+            }
+        }
+        Err(why) => html! { <p class="field-error" id="designer-effect-error">{ why.clone() }</p> },
+    };
+    let note = view.preview.then(|| {
+        html! {
+            <p class="small muted" id="designer-mistune-note">{ if den_hartog {
+                "Den Hartog's dashpot trades depth for width: less reduction at the target than an undamped damper, but it holds as k_d or the speed drifts, between two equal, low peaks."
+            } else {
+                "An undamped damper stills the machine only at its own frequency: move the mistuning slider a few per cent and watch the reduction fall and the band slide off the target."
+            } }</p>
+        }
+    });
+    let title = match (&state.baseline, view.preview) {
+        (_, true) => "With this damper (a preview, against the current model)".to_owned(),
+        (Some(b), false) => format!("Before and after: against the model {}", b.label),
+        (None, false) => String::new(),
+    };
+    html! {
+        <div class="designer-effect" id="designer-effect" data-kind={if view.preview { "preview" } else { "baseline" }}>
+            <h3 class="small">{ title }</h3>
+            <label class="small">{ "output " }
+                <select id="designer-output" onchange={on_output}>
+                    { for r.probes.iter().enumerate().map(|(k, p)| html! { <option value={k.to_string()} selected={k == view.output}>{ p.label.clone() }</option> }) }
+                </select>
+            </label>
+            { body }
+            { for note }
+        </div>
     }
 }

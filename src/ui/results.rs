@@ -119,6 +119,10 @@ pub fn refine(computed: &Computed) -> Option<Refined> {
 /// designed damper), at the current response's frequencies.
 pub struct Compared {
     pub response: Response,
+    /// The other model and its analysis, for single-frequency solves (the sweep player, the
+    /// before-and-after figures).
+    pub model: Rc<Model>,
+    pub analysis: Rc<Analysis>,
     /// For each chart output, its row in `response` (`None` where the other model lacks it).
     pub rows: Vec<Option<usize>>,
 }
@@ -149,13 +153,37 @@ pub fn compare(
             mapped.len() - 1
         }));
     }
-    let a = Analysis::for_response(&other).ok()?;
+    let mut a = Analysis::for_response(&other).ok()?;
     if a.assembly.is_empty() {
         return None;
     }
+    // The band's search visits the damped peaks when it knows them; on a small model they
+    // cost little (a state-space eigenproblem of twice its size), on a large one it makes do
+    // with the undamped frequencies, as the command line does when they fail.
+    if a.assembly.len() <= SMALL_FOR_POLES {
+        let _ = a.complete();
+    }
     let m = a.assembly.probe_matrix(&other, &mapped);
     let response = a.response_at(&other, Some(&m), frequencies, quantity, Method::Auto);
-    Some(Compared { response, rows })
+    Some(Compared {
+        response,
+        rows,
+        model: Rc::new(other),
+        analysis: Rc::new(a),
+    })
+}
+
+/// Models up to this many DOFs have their damped poles computed when compared.
+const SMALL_FOR_POLES: usize = 60;
+
+/// What the designer panel reports: the designed damper (a preview) against the current
+/// model, or the current model against the baseline.
+pub struct EffectsView {
+    /// Of the preview (else of the current model against the baseline).
+    pub preview: bool,
+    /// The chart output reported, by index.
+    pub output: usize,
+    pub effects: Result<crate::draw::design::Effects, String>,
 }
 
 /// What a [`Results`] was computed for: components re-render when it changes.
@@ -169,6 +197,7 @@ pub struct ResultsKey {
     pub plan: usize,
     pub preview: usize,
     pub baseline: usize,
+    pub effects: usize,
 }
 
 #[derive(Clone)]
@@ -199,6 +228,8 @@ pub struct Results {
     pub preview: Rc<Option<Compared>>,
     /// The baseline the chart compares with.
     pub baseline: Rc<Option<Compared>>,
+    /// The before-and-after figures of the preview, or of the baseline.
+    pub effects: Rc<Option<EffectsView>>,
 }
 
 impl Results {
@@ -225,15 +256,30 @@ impl Results {
             .iter()
             .map(|v| v.map_or(f64::INFINITY, |x| x.norm()))
             .collect();
-        let rows = a.assembly.probe_matrix(&self.model, std::slice::from_ref(probe));
+        let rows = a
+            .assembly
+            .probe_matrix(&self.model, std::slice::from_ref(probe));
         let amplitude = |f: f64| {
-            a.response_at(&self.model, Some(&rows), &[f], response.quantity, Method::Auto)
-                .values
-                .first()
-                .and_then(|v| v.first().copied().flatten())
-                .map_or(f64::INFINITY, |x| x.norm())
+            a.response_at(
+                &self.model,
+                Some(&rows),
+                &[f],
+                response.quantity,
+                Method::Auto,
+            )
+            .values
+            .first()
+            .and_then(|v| v.first().copied().flatten())
+            .map_or(f64::INFINITY, |x| x.norm())
         };
-        crate::draw::cursor::next(&response.frequencies_hz, &values, from_hz, up, kind, amplitude)
+        crate::draw::cursor::next(
+            &response.frequencies_hz,
+            &values,
+            from_hz,
+            up,
+            kind,
+            amplitude,
+        )
     }
 
     /// The damped poles if they are known (always with Rayleigh damping: none), else `None`
