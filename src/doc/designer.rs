@@ -66,6 +66,25 @@ impl Default for Designer {
 }
 
 impl Designer {
+    /// The factor on the damper's spring: the mistuning unless it acts on the speed.
+    pub fn spring_factor(&self) -> f64 {
+        if self.mistune_speed {
+            1.0
+        } else {
+            self.mistune
+        }
+    }
+
+    /// The factor on the machine's speed where the damper's effect is read: the mistuning when
+    /// it acts on the speed, else 1.
+    pub fn speed_factor(&self) -> f64 {
+        if self.mistune_speed {
+            self.mistune
+        } else {
+            1.0
+        }
+    }
+
     /// The settings brought into their ranges (a typed or dragged value may be anything).
     pub fn clamped(mut self) -> Designer {
         let finite = |v: f64, fallback: f64| if v.is_finite() { v } else { fallback };

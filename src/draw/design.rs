@@ -26,11 +26,8 @@ pub struct Line {
 pub struct Plan {
     pub request: DamperRequest,
     pub design: DamperDesign,
-    /// The model with the damper added, mistuned as the slider says ([`mistune`]).
+    /// The model with the damper added, its spring mistuned as the slider says ([`mistune`]).
     pub file: ModelFile,
-    /// Where the before-and-after figures are taken: the design's target frequency (Hz) times
-    /// the speed's mistuning factor (1 unless the slider acts on the speed).
-    pub compare_hz: f64,
     pub lines: Vec<Line>,
     pub warnings: Vec<String>,
 }
@@ -186,8 +183,7 @@ pub fn plan(
     };
     let design = design_damper(model, &analysis.assembly, &analysis.modes, &request, tuning)
         .map_err(|e| e.to_string())?;
-    let spring_factor = if d.mistune_speed { 1.0 } else { d.mistune };
-    let speed_factor = if d.mistune_speed { d.mistune } else { 1.0 };
+    let spring_factor = d.spring_factor();
     let mistuned = mistune(&design, spring_factor).map_err(|e| e.to_string())?;
     let (damped, _) = add_damper(file, model, &request, &mistuned);
 
@@ -384,12 +380,10 @@ pub fn plan(
             sig(sweep.f_max_hz, 4)
         ));
     }
-    let compare_hz = design.target_frequency_hz * speed_factor;
     Ok(Plan {
         request,
         design,
         file: damped,
-        compare_hz,
         lines,
         warnings,
     })

@@ -29,3 +29,5 @@ pub mod canvas;
 pub mod chart;
 #[cfg(target_arch = "wasm32")]
 pub mod periodic_chart;
+#[cfg(target_arch = "wasm32")]
+pub mod runup_chart;

@@ -22,6 +22,7 @@ use super::properties::Properties;
 use super::results::{
     Compared, Computed, EffectsView, Refined, Results, ResultsKey, compare, compute, refine,
 };
+use super::sweep::SweepPanel;
 use super::toolbar::Toolbar;
 use super::{share, storage, telemetry};
 use crate::doc::{Action, DesignTarget, Notice, Offer, Source, autosave};
@@ -299,10 +300,7 @@ pub fn App() -> Html {
         let (output, direction, speed) = (
             state.designer.output,
             state.designer.direction_deg,
-            state
-                .designer
-                .mistune_speed
-                .then_some(state.designer.mistune),
+            state.designer.speed_factor(),
         );
         let poles = refined.as_ref().map(|r| r.poles.clone());
         use_memo(
@@ -312,18 +310,15 @@ pub fn App() -> Html {
                 Rc::as_ptr(&baseline) as usize,
                 output,
                 direction.to_bits(),
-                speed.map(f64::to_bits),
+                speed.to_bits(),
                 poles.is_some(),
             ),
             move |_| {
                 effects_view(
                     &computed,
-                    &plan,
-                    &preview,
-                    &baseline,
+                    (&plan, &preview, &baseline),
                     base.as_ref(),
-                    output,
-                    direction,
+                    (output, direction, speed),
                     poles,
                 )
             },
@@ -556,6 +551,7 @@ pub fn App() -> Html {
                     <section class="panel panel-chart" aria-labelledby="chart-heading">
                         <h2 id="chart-heading">{ "Frequency response" }</h2>
                         <ChartView results={results.clone()} />
+                        <SweepPanel results={results.clone()} />
                     </section>
                     <div class="panel-tools">
                         <DesignerPanel results={results.clone()} />
@@ -684,15 +680,18 @@ fn about(name: Option<&str>, description: Option<&str>) -> Html {
 
 /// The designer's before-and-after figures ([`EffectsView`]): the plan's damper against the
 /// current model, else the current model against the baseline at its target frequency.
-#[allow(clippy::too_many_arguments)]
+type Compare<'a> = (
+    &'a Option<Result<Plan, String>>,
+    &'a Option<Compared>,
+    &'a Option<Compared>,
+);
+
+/// `output`: the chosen output, the damper's direction (degrees) and the speed's mistuning.
 fn effects_view(
     computed: &Computed,
-    plan: &Option<Result<Plan, String>>,
-    preview: &Option<Compared>,
-    baseline: &Option<Compared>,
+    (plan, preview, baseline): Compare,
     base: Option<&crate::doc::Baseline>,
-    output: Option<usize>,
-    direction_deg: f64,
+    (output, direction_deg, speed_factor): (Option<usize>, f64, f64),
     poles: Option<Rc<crate::solver::DampedPoles>>,
 ) -> Option<EffectsView> {
     let a = computed.analysis.as_ref().as_ref().ok()?;
@@ -709,7 +708,7 @@ fn effects_view(
             (&c.model, &c.analysis),
             probes.get(k)?,
             p.design.target_frequency_hz,
-            p.compare_hz,
+            p.design.target_frequency_hz * speed_factor,
         );
         return Some(EffectsView {
             preview: true,

@@ -18,6 +18,7 @@ mod properties;
 mod results;
 mod share;
 mod storage;
+mod sweep;
 mod telemetry;
 mod toolbar;
 

@@ -1,0 +1,182 @@
+// The dynamic-damper designer and the run-up in a real browser (Debian's Chromium via
+// playwright-core): on the paper's block, design for the vertical mode with 5 %, see the
+// preview, the reduction (the command line's number) and the band shaded on the chart; mistune
+// and see the reduction fall; add the damper and compare with the model before; the sweep
+// player moves the cursor and the animation; the run-up in time draws; undo removes the damper.
+import { test, before, after } from "node:test";
+import assert from "node:assert/strict";
+import { mkdirSync } from "node:fs";
+import { join } from "node:path";
+import { ROOT, serve, browser, open, cli, fingerprint, tableFrequencies, sig4 } from "./harness.mjs";
+
+const SHOTS = process.env.SHOTS || join(ROOT, "e2e", "screenshots");
+mkdirSync(SHOTS, { recursive: true });
+
+let server;
+let context;
+before(async () => {
+  server = await serve();
+  context = await browser({ width: 1366, height: 900 });
+});
+after(async () => {
+  await context?.close();
+  await server?.close();
+});
+
+async function model(page) {
+  return JSON.parse(await page.evaluate(() => window.__damperlab.model()));
+}
+
+async function openBlock(page) {
+  const expected = cli("modes", "models/paper-block.json", "--json").modes.map((m) => sig4(m.frequency_hz));
+  await page.selectOption("#model-select", "paper-block");
+  await page.waitForFunction((e) => {
+    const now = [...document.querySelectorAll("#modes-table tbody td.frequency")].map((c) => c.textContent.trim());
+    return JSON.stringify(now) === JSON.stringify(e);
+  }, expected);
+  assert.deepEqual(await tableFrequencies(page), expected);
+}
+
+/// The reduction the panel reports (a fraction), once the panel shows the figures of `kind`.
+async function reduction(page, kind) {
+  await page.waitForSelector(`#designer-effect[data-kind="${kind}"] #designer-reduction`);
+  return Number(await page.$eval("#designer-reduction", (d) => d.dataset.reduction));
+}
+
+/// Waits until the reported reduction differs from `before`, and returns it.
+async function reductionChanged(page, before) {
+  await page.waitForFunction((b) => {
+    const d = document.querySelector("#designer-reduction");
+    return d && Number(d.dataset.reduction) !== b;
+  }, before);
+  return Number(await page.$eval("#designer-reduction", (d) => d.dataset.reduction));
+}
+
+/// Pixels of the chart in the band's shade (the green at 13 % on white).
+async function bandPixels(page) {
+  return page.$eval("#chart-canvas", (c) => {
+    const d = c.getContext("2d").getImageData(0, 0, c.width, c.height).data;
+    let n = 0;
+    for (let i = 0; i < d.length; i += 4) {
+      if (Math.abs(d[i] - 222) <= 3 && Math.abs(d[i + 1] - 242) <= 3 && Math.abs(d[i + 2] - 237) <= 3) n++;
+    }
+    return n;
+  });
+}
+
+/// The cursor's frequency, as the chart's read-out prints it.
+async function cursorHz(page) {
+  const text = await page.$eval("#chart-readout strong", (s) => s.textContent);
+  return Number(/f = ([0-9.]+) Hz/.exec(text)[1]);
+}
+
+test("design on the block: preview, reduction and band, mistuning, add, sweep, run-up, undo", async () => {
+  const { page, errors } = await open(context, server.url);
+  await openBlock(page);
+  await page.click("#designer-open");
+  // The vertical mode (mode 2, 6.00 Hz), 5 %, the paper's rule.
+  const vertical = await page.$$eval("#designer-mode option", (os) => os.find((o) => /— (5\.99\d*|6(\.00*)?) Hz/.test(o.textContent))?.value);
+  assert.equal(vertical, "2");
+  await page.selectOption("#designer-mode", vertical);
+  await page.fill("#designer-mu", "5");
+  await page.check("#designer-tuning-paper");
+  const preview = await reduction(page, "preview");
+  // The command line's numbers for the same damper and output.
+  const expected = cli("design-damper", "models/paper-block.json", "--body", "block", "--at", "0,0.1",
+    "--direction-deg", "90", "--mode", "2", "--mass-ratio", "0.05", "--output", "block@0,0.1:y", "--json");
+  assert.ok(preview >= 0.95, `reduction ${preview}`);
+  assert.ok(Math.abs(preview - expected.reduction_at_target) < 1e-9, `${preview} vs ${expected.reduction_at_target}`);
+  const band = await page.$eval("#designer-band", (d) => [Number(d.dataset.lowHz), Number(d.dataset.highHz), d.textContent]);
+  assert.ok(Math.abs(band[0] - expected.band_hz[0]) < 1e-5 * band[0], `${band} vs ${expected.band_hz}`);
+  assert.ok(Math.abs(band[1] - expected.band_hz[1]) < 1e-5 * band[1], `${band} vs ${expected.band_hz}`);
+  assert.match(band[2], /Hz \(.* rpm\) to .* wide/);
+  assert.match(await page.textContent("#designer-reduction"), /% \(.* dB\)/);
+  assert.match(await page.textContent("#designer-mistune-note"), /only at its own frequency/);
+  assert.match(await page.textContent("#designer-rayleigh"), /Rayleigh/);
+  await page.waitForFunction(() => window.__damperlab.charts > 0);
+  await page.waitForTimeout(300);
+  assert.ok((await bandPixels(page)) > 500, "the band is shaded on the chart");
+  await page.locator(".panel-designer").screenshot({ path: join(SHOTS, "30-designer-preview.png") });
+  await page.locator(".panel-chart").screenshot({ path: join(SHOTS, "31-chart-preview.png") });
+
+  // Mistuned: 10 % on k_d, the reduction falls; 10 % on the speed, the damper makes it worse.
+  await page.fill("#designer-mistune", "10");
+  const detuned = await reductionChanged(page, preview);
+  assert.ok(detuned < preview - 0.01, `${detuned} vs ${preview}`);
+  await page.selectOption("#designer-mistune-on", "speed");
+  const offSpeed = await reductionChanged(page, detuned);
+  assert.ok(offSpeed < 0, `speed +10 %: ${offSpeed}`);
+  await page.locator(".panel-designer").screenshot({ path: join(SHOTS, "32-designer-mistuned.png") });
+  await page.selectOption("#designer-mistune-on", "spring");
+  await page.fill("#designer-mistune", "0");
+  assert.ok(Math.abs((await reductionChanged(page, offSpeed)) - preview) < 1e-12);
+
+  // Add it: one step; the panel compares with the model before it.
+  const chartBefore = await fingerprint(page, "#chart-canvas");
+  await page.click("#designer-add");
+  await page.waitForFunction(() => JSON.parse(window.__damperlab.model()).bodies.length === 2);
+  const after = await reduction(page, "baseline");
+  assert.ok(after >= 0.95 && Math.abs(after - preview) < 1e-9, `${after} vs ${preview}`);
+  assert.match(await page.textContent("#designer-effect"), /before the damper/);
+  await page.waitForFunction((f) => {
+    const c = document.querySelector("#chart-canvas");
+    const d = c.getContext("2d").getImageData(0, 0, c.width, c.height).data;
+    let h = 2166136261;
+    for (let i = 0; i < d.length; i += 7) { h ^= d[i]; h = Math.imul(h, 16777619) >>> 0; }
+    return h !== f;
+  }, chartBefore);
+  assert.ok((await bandPixels(page)) > 500, "the band is shaded after adding too");
+  await page.locator(".panel-chart").screenshot({ path: join(SHOTS, "33-chart-before-after.png") });
+
+  // The sweep player: the cursor runs up the range and the model view moves.
+  await page.fill("#sweep-duration", "10");
+  const f0 = await cursorHz(page);
+  const view0 = await fingerprint(page, "#model-canvas");
+  await page.click("#sweep-play");
+  assert.equal(await page.getAttribute("#sweep-play", "aria-pressed"), "true");
+  await page.waitForTimeout(1500);
+  const f1 = await cursorHz(page);
+  assert.ok(f1 !== f0, `the cursor moved: ${f0} → ${f1}`);
+  assert.notEqual(await fingerprint(page, "#model-canvas"), view0, "the model view animates");
+  assert.equal(await page.$$eval("#sweep-readout tbody tr", (rs) => rs.length), 2, "with and without the damper");
+  assert.match(await page.textContent("#sweep-readout"), /without: the model before the damper/);
+  await page.locator(".panel-chart").screenshot({ path: join(SHOTS, "34-sweep.png") });
+  await page.click("#sweep-play");
+  assert.equal(await page.getAttribute("#sweep-play", "aria-pressed"), "false");
+  const paused = await cursorHz(page);
+  await page.waitForTimeout(400);
+  assert.equal(await cursorHz(page), paused, "paused");
+
+  // The run-up in time: its envelope over the steady state, peaks said.
+  await page.click("#runup-run");
+  await page.waitForSelector("#runup-summary", { timeout: 60000 });
+  assert.match(await page.textContent("#runup-summary"), /steady-state peak .* run up in 10 s, peak/);
+  const runInk = await page.$eval("#runup-canvas", (c) => {
+    const d = c.getContext("2d").getImageData(0, 0, c.width, c.height).data;
+    let n = 0;
+    for (let i = 0; i < d.length; i += 4) if (d[i] < 245 || d[i + 1] < 245 || d[i + 2] < 245) n++;
+    return n;
+  });
+  assert.ok(runInk > 2000, `run-up chart ink ${runInk}`);
+  await page.locator(".sweep").screenshot({ path: join(SHOTS, "35-runup.png") });
+
+  // Undo removes the damper.
+  await page.click("#undo");
+  await page.waitForFunction(() => JSON.parse(window.__damperlab.model()).bodies.length === 1);
+  assert.equal((await model(page)).bodies.length, 1);
+  assert.deepEqual(errors, []);
+});
+
+test("with reduced motion the sweep does not start by itself", async () => {
+  const page = context.pages()[0];
+  await page.emulateMedia({ reducedMotion: "reduce" });
+  const { page: p, errors } = await open(context, server.url);
+  await openBlock(p);
+  await p.waitForTimeout(500);
+  assert.equal(await p.getAttribute("#sweep-play", "aria-pressed"), "false");
+  const f = await cursorHz(p);
+  await p.waitForTimeout(500);
+  assert.equal(await cursorHz(p), f);
+  await p.emulateMedia({ reducedMotion: "no-preference" });
+  assert.deepEqual(errors, []);
+});
