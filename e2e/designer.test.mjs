@@ -91,7 +91,7 @@ test("design on the block: preview, reduction and band, mistuning, add, sweep, r
   assert.ok(Math.abs(band[1] - expected.band_hz[1]) < 1e-5 * band[1], `${band} vs ${expected.band_hz}`);
   assert.match(band[2], /Hz \(.* rpm\) to .* wide/);
   assert.match(await page.textContent("#designer-reduction"), /% \(.* dB\)/);
-  assert.match(await page.textContent("#designer-mistune-note"), /only at its own frequency/);
+  assert.match(await page.textContent("#designer-mistune-note"), /narrow region/);
   assert.match(await page.textContent("#designer-rayleigh"), /Rayleigh/);
   await page.waitForFunction(() => window.__damperlab.charts > 0);
   await page.waitForTimeout(300);
@@ -107,9 +107,18 @@ test("design on the block: preview, reduction and band, mistuning, add, sweep, r
   const offSpeed = await reductionChanged(page, detuned);
   assert.ok(offSpeed < 0, `speed +10 %: ${offSpeed}`);
   await page.locator(".panel-designer").screenshot({ path: join(SHOTS, "32-designer-mistuned.png") });
-  await page.selectOption("#designer-mistune-on", "spring");
+  // Den Hartog's optimum: less reduction at the target, far less harm off it.
+  await page.check("#designer-tuning-den-hartog");
+  const hartogOff = await reductionChanged(page, offSpeed);
+  assert.ok(hartogOff > offSpeed + 0.5, `Den Hartog at speed +10 %: ${hartogOff} vs ${offSpeed}`);
+  assert.match(await page.textContent("#designer-mistune-note"), /depth for robustness/);
   await page.fill("#designer-mistune", "0");
-  assert.ok(Math.abs((await reductionChanged(page, offSpeed)) - preview) < 1e-12);
+  const hartog = await reductionChanged(page, hartogOff);
+  assert.ok(hartog < preview && hartog > 0.5, `Den Hartog at the target: ${hartog} vs ${preview}`);
+  await page.locator(".panel-designer").screenshot({ path: join(SHOTS, "32b-designer-den-hartog.png") });
+  await page.check("#designer-tuning-paper");
+  await page.selectOption("#designer-mistune-on", "spring");
+  assert.ok(Math.abs((await reductionChanged(page, hartog)) - preview) < 1e-12);
 
   // Add it: one step; the panel compares with the model before it.
   const chartBefore = await fingerprint(page, "#chart-canvas");

@@ -39,7 +39,7 @@ pub fn DesignerPanel(props: &Props) -> Html {
             })
         };
         return html! {
-            <section class="panel panel-designer closed" aria-labelledby="designer-heading">
+            <section class="panel panel-designer closed" id="designer" aria-labelledby="designer-heading">
                 <h2 id="designer-heading">{ "Dynamic damper" }</h2>
                 <p class="small muted">{ "Size a mass on a spring that stills the machine at an unwanted frequency, see it on the chart before adding it." }</p>
                 <button type="button" class="button" id="designer-open" onclick={open}>{ "Design a dynamic damper…" }</button>
@@ -225,7 +225,7 @@ pub fn DesignerPanel(props: &Props) -> Html {
     let baseline = state.baseline.as_ref().map(|b| b.label.clone());
     let at = shown.at.unwrap_or_default();
     html! {
-        <section class="panel panel-designer" aria-labelledby="designer-heading">
+        <section class="panel panel-designer" id="designer" aria-labelledby="designer-heading">
             <div class="designer-head">
                 <h2 id="designer-heading">{ "Dynamic damper" }</h2>
                 <button type="button" class="icon-button" onclick={close} aria-label="Close the designer">{ "×" }</button>
@@ -367,9 +367,9 @@ fn effects_block(r: &Results, state: &StateHandle, den_hartog: bool) -> Html {
     let note = view.preview.then(|| {
         html! {
             <p class="small muted" id="designer-mistune-note">{ if den_hartog {
-                "Den Hartog's dashpot trades depth for width: less reduction at the target than an undamped damper, but it holds as k_d or the speed drifts, between two equal, low peaks."
+                "Den Hartog's dashpot trades depth for robustness: less reduction exactly at the target than an undamped damper, but the two peaks beside it come out equal and low, so a speed or a spring off the target costs far less."
             } else {
-                "An undamped damper stills the machine only at its own frequency: move the mistuning slider a few per cent and watch the reduction fall and the band slide off the target."
+                "An undamped damper works only in a narrow region: mistune the machine's speed a few per cent and most of the reduction is gone; near the two new peaks beside the target the damper makes the response worse. Den Hartog's optimum trades some depth for robustness."
             } }</p>
         }
     });

@@ -257,6 +257,10 @@ pub fn SweepPanel(props: &Props) -> Html {
             *duration,
         );
         Callback::from(move |_| {
+            // One run-up at a time: the one under way finishes first.
+            if job.borrow().is_some() {
+                return;
+            }
             let (Some(a), Some(probe), Some(response)) = (
                 r.analysis.as_ref().as_ref().ok(),
                 r.probes.get(k),
