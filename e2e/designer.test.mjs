@@ -7,6 +7,7 @@ import { test, before, after } from "node:test";
 import assert from "node:assert/strict";
 import { mkdirSync } from "node:fs";
 import { join } from "node:path";
+import { execFileSync } from "node:child_process";
 import { ROOT, serve, browser, open, cli, fingerprint, tableFrequencies, sig4 } from "./harness.mjs";
 
 const SHOTS = process.env.SHOTS || join(ROOT, "e2e", "screenshots");
@@ -141,10 +142,13 @@ test("design on the block: preview, reduction and band, mistuning, add, sweep, r
   await page.fill("#sweep-duration", "10");
   const f0 = await cursorHz(page);
   const view0 = await fingerprint(page, "#model-canvas");
+  const analyses = await page.evaluate(() => window.__damperlab.recomputes.length);
   await page.click("#sweep-play");
   assert.equal(await page.getAttribute("#sweep-play", "aria-pressed"), "true");
   await page.waitForTimeout(1500);
   const f1 = await cursorHz(page);
+  // A frame only moves the cursor: no analysis is redone while the sweep runs.
+  assert.equal(await page.evaluate(() => window.__damperlab.recomputes.length), analyses);
   assert.ok(f1 !== f0, `the cursor moved: ${f0} → ${f1}`);
   assert.notEqual(await fingerprint(page, "#model-canvas"), view0, "the model view animates");
   assert.equal(await page.$$eval("#sweep-readout tbody tr", (rs) => rs.length), 2, "with and without the damper");
@@ -173,6 +177,27 @@ test("design on the block: preview, reduction and band, mistuning, add, sweep, r
   await page.click("#undo");
   await page.waitForFunction(() => JSON.parse(window.__damperlab.model()).bodies.length === 1);
   assert.equal((await model(page)).bodies.length, 1);
+  assert.deepEqual(errors, []);
+});
+
+test("a run-up on a 90-DOF chain runs in slices, and a longer one is left to the command line", async () => {
+  const { page, errors } = await open(context, server.url);
+  const bin = process.env.DAMPERLAB_CLI;
+  const text = bin ? execFileSync(bin, ["example-chain", "30"]) : execFileSync("cargo", ["run", "--quiet", "--bin", "damperlab", "--", "example-chain", "30"], { cwd: ROOT });
+  await page.setInputFiles("#open-file", { name: "chain-30.json", mimeType: "application/json", buffer: text });
+  await page.waitForFunction(() => document.querySelectorAll("#modes-table tbody tr").length === 90);
+  await page.fill("#sweep-duration", "20");
+  const start = Date.now();
+  await page.click("#runup-run");
+  await page.waitForSelector("#runup-summary", { timeout: 60000 });
+  const ms = Date.now() - start;
+  assert.match(await page.textContent("#runup-status"), /time steps of/);
+  await page.locator(".sweep").screenshot({ path: join(SHOTS, "36-runup-chain.png") });
+  await page.fill("#sweep-duration", "60");
+  await page.click("#runup-run");
+  await page.waitForFunction(() => /too many for the page/.test(document.querySelector("#runup-status").textContent));
+  assert.match(await page.textContent("#runup-status"), /damperlab runup FILE --from 0\.1 --to 10 --duration 60/);
+  console.log(`chain run-up of 20 s: ${ms} ms in the page`);
   assert.deepEqual(errors, []);
 });
 

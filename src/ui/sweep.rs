@@ -28,11 +28,11 @@ use crate::solver::{Analysis, Harmonic, Method, RunUp, RunUpRequest};
 /// The sweep's duration (s): range and default.
 const DURATION_RANGE: (f64, f64) = (10.0, 60.0);
 const DEFAULT_DURATION_S: f64 = 20.0;
-/// The most operations a run-up may take in the page (about a second of wasm); beyond, the
-/// command line does it.
-const PAGE_WORK: f64 = 3e8;
-/// Operations per slice of the integration between two frames of the page.
-const SLICE_WORK: f64 = 2e6;
+/// The most operations a run-up may take in the page (a few seconds of wasm, in slices, the
+/// page answering meanwhile); beyond, the command line does it.
+const PAGE_WORK: f64 = 1.5e9;
+/// Operations per slice of the integration (about 10 ms), between which the page answers.
+const SLICE_WORK: f64 = 8e6;
 /// Samples kept of a run-up for its chart.
 const SAMPLES: usize = 1500;
 
