@@ -107,6 +107,7 @@ test("design on the block: preview, reduction and band, mistuning, add, sweep, r
   await page.selectOption("#designer-mistune-on", "speed");
   const offSpeed = await reductionChanged(page, detuned);
   assert.ok(offSpeed < 0, `speed +10 %: ${offSpeed}`);
+  assert.match(await page.textContent("#designer-reduction"), /worse with the damper/);
   await page.locator(".panel-designer").screenshot({ path: join(SHOTS, "32-designer-mistuned.png") });
   // Den Hartog's optimum: less reduction at the target, far less harm off it.
   await page.check("#designer-tuning-den-hartog");

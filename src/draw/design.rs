@@ -451,7 +451,16 @@ pub fn default_output(probes: &[Probe], host: Option<usize>, direction_deg: f64)
 /// "98.7 % (37.8 dB)", or why there is no figure.
 pub fn reduction_text(c: &Comparison) -> String {
     match (c.reduction(), c.reduction_db()) {
-        (Some(r), Some(db)) => format!("{} % ({} dB)", sig(100.0 * r, 3), sig(db, 3)),
+        (Some(r), Some(db)) => format!(
+            "{} % ({} dB){}",
+            sig(100.0 * r, 3),
+            sig(db, 3),
+            if r < 0.0 {
+                ": worse with the damper"
+            } else {
+                ""
+            }
+        ),
         (Some(r), None) => format!("{} %: the output stands still", sig(100.0 * r, 3)),
         (None, _) if c.after.is_none() => {
             "none: the response with the damper is unbounded here (an undamped resonance)"
