@@ -5,7 +5,7 @@ import { readFile } from "node:fs/promises";
 import { createRequire } from "node:module";
 import { extname, join, normalize } from "node:path";
 import { fileURLToPath } from "node:url";
-import { mkdtempSync } from "node:fs";
+import { mkdtempSync, readFileSync } from "node:fs";
 import { execFileSync } from "node:child_process";
 import { tmpdir } from "node:os";
 
@@ -62,6 +62,15 @@ function playwright() {
     try { return require(join(p, "playwright-core")); } catch { /* next */ }
   }
   return require("playwright-core");
+}
+
+/// The text of a file of an npm package installed beside playwright-core (NODE_PATH), e.g.
+/// `npmText("jsqr/dist/jsQR.js")`: a browser build to inject into the page.
+export function npmText(path) {
+  for (const p of (process.env.NODE_PATH || "").split(":").filter(Boolean)) {
+    try { return readFileSync(require.resolve(join(p, path)), "utf8"); } catch { /* next */ }
+  }
+  return readFileSync(require.resolve(path), "utf8");
 }
 
 /// A fresh Chromium profile (so every run starts with no service worker or cache).

@@ -4,10 +4,9 @@
 // e2e/screenshots/ (30-…).
 import { test, before, after } from "node:test";
 import assert from "node:assert/strict";
-import { mkdirSync, readFileSync } from "node:fs";
-import { createRequire } from "node:module";
+import { mkdirSync } from "node:fs";
 import { join } from "node:path";
-import { ROOT, serve, browser, open, tableFrequencies, tableChanged } from "./harness.mjs";
+import { ROOT, serve, browser, open, npmText, tableFrequencies, tableChanged } from "./harness.mjs";
 
 const SHOTS = process.env.SHOTS || join(ROOT, "e2e", "screenshots");
 mkdirSync(SHOTS, { recursive: true });
@@ -19,15 +18,6 @@ before(async () => {
 after(async () => {
   await server?.close();
 });
-
-/// axe-core's browser build (installed by .ci/setup.sh beside playwright-core).
-function axeSource() {
-  const require = createRequire(import.meta.url);
-  for (const p of (process.env.NODE_PATH || "").split(":").filter(Boolean)) {
-    try { return readFileSync(require.resolve(join(p, "axe-core", "axe.min.js")), "utf8"); } catch { /* next */ }
-  }
-  return readFileSync(require.resolve("axe-core/axe.min.js"), "utf8");
-}
 
 /// The chart's cursor frequency (Hz), as the slider announces it.
 async function cursorHz(page) {
@@ -279,7 +269,7 @@ test("an accessibility audit finds nothing serious, on the default model and wit
   const context = await browser({ width: 1280, height: 720 });
   try {
     const { page, errors } = await open(context, server.url);
-    await page.addScriptTag({ content: axeSource() });
+    await page.addScriptTag({ content: npmText("axe-core/axe.min.js") });
     const audit = async () => page.evaluate(async () => {
       const r = await window.axe.run(document, { resultTypes: ["violations"] });
       return r.violations

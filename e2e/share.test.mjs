@@ -3,21 +3,11 @@
 import { test, before, after } from "node:test";
 import assert from "node:assert/strict";
 import { mkdirSync, readFileSync } from "node:fs";
-import { createRequire } from "node:module";
 import { join } from "node:path";
-import { ROOT, serve, browser, open, tableFrequencies, tableChanged } from "./harness.mjs";
+import { ROOT, serve, browser, open, npmText, tableFrequencies, tableChanged } from "./harness.mjs";
 
 const SHOTS = process.env.SHOTS || join(ROOT, "e2e", "screenshots");
 mkdirSync(SHOTS, { recursive: true });
-
-/// jsQR's browser build, to read the drawn QR code back inside the page.
-function jsqrSource() {
-  const require = createRequire(import.meta.url);
-  for (const p of (process.env.NODE_PATH || "").split(":").filter(Boolean)) {
-    try { return readFileSync(require.resolve(join(p, "jsqr", "dist", "jsQR.js")), "utf8"); } catch { /* next */ }
-  }
-  return readFileSync(require.resolve("jsqr/dist/jsQR.js"), "utf8");
-}
 
 let server;
 let context;
@@ -60,7 +50,7 @@ test("a shared link opens the same page in a fresh browser, and the QR code read
   const shorter = await page.locator("#share-link").inputValue();
   assert.doesNotMatch(await page.locator("#share-panel").textContent(), /Try a link without the description/);
   // The QR code as drawn, read with an independent decoder.
-  await page.addScriptTag({ content: jsqrSource() });
+  await page.addScriptTag({ content: npmText("jsqr/dist/jsQR.js") });
   const decoded = await page.evaluate(async () => {
     // An SVG without a size of its own is drawn at 300 × 150 (and squeezed): give it one.
     const svg = document.querySelector("#share-qr svg").cloneNode(true);

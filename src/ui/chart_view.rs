@@ -105,7 +105,7 @@ pub fn ChartView(props: &Props) -> Html {
                     cursor,
                 )
                 .with_periodic_loads(&results.model)
-                .with_comparisons(&comparisons, &hidden, None),
+                .with_comparisons(&comparisons, &hidden, band(&results)),
             )
         })
     };
@@ -623,6 +623,22 @@ fn hovered_marker(data: &ChartData, g: &ChartGeometry, x: f64) -> Option<(usize,
         .filter(|m| m.2 <= 6.0)
         .min_by(|a, b| a.2.total_cmp(&b.2))
         .map(|(mode, f, _)| (mode, f))
+}
+
+/// The dynamic damper's effective band to shade (Hz), from the designer's figures.
+fn band(r: &Results) -> Option<(f64, f64)> {
+    let b = r
+        .effects
+        .as_ref()
+        .as_ref()?
+        .effects
+        .as_ref()
+        .ok()?
+        .band
+        .as_ref()
+        .ok()?
+        .as_ref()?;
+    Some((b.low_hz(), b.high_hz()))
 }
 
 /// A pointer on the chart.
