@@ -159,8 +159,11 @@ test("an edit is autosaved and comes back after a reload, with a line saying so"
 
 test("a stored model that cannot be read is kept aside and reported", async () => {
   const { page } = await open(context, server.url);
+  // Written from a page of the same origin that is not the app, so that no autosave of the
+  // running app can overwrite it before the app starts again.
+  await page.goto(new URL("__blank.html", server.url).href);
   await page.evaluate(() => localStorage.setItem("damperlab.autosave", '{"format": "damperlab-autosave", "version": 7, "model": {}}'));
-  await page.reload();
+  await page.goto(server.url);
   await page.waitForSelector("#notice");
   assert.match(await page.locator("#notice").textContent(), /could not be opened: it was saved by a newer DamperLab.*kept aside/);
   const kept = await page.evaluate(() => localStorage.getItem("damperlab.autosave.kept"));
