@@ -1,7 +1,7 @@
 // The page in a lecture hall and in a student's hand (Debian's Chromium via playwright-core):
 // a 1280×720 projector and 150 % zoom, large text, reading a peak exactly, a phone with touch,
 // the keyboard alone, an accessibility audit, and switching models. Screenshots go to
-// e2e/screenshots/ (30-…).
+// e2e/screenshots/ (40-…).
 import { test, before, after } from "node:test";
 import assert from "node:assert/strict";
 import { mkdirSync } from "node:fs";
@@ -54,7 +54,7 @@ test("on a 1280×720 projector the model, the table and the whole chart are on o
     // The model's description is shown.
     const about = await page.locator("#model-about").textContent();
     assert.ok(about.length > 20, about);
-    await page.screenshot({ path: join(SHOTS, "30-projector-1280x720.png") });
+    await page.screenshot({ path: join(SHOTS, "40-projector-1280x720.png") });
     assert.deepEqual(errors, []);
   } finally {
     await context.close();
@@ -66,7 +66,7 @@ test("on a 1280×720 projector the model, the table and the whole chart are on o
     const chart = await rect(page, "#chart-canvas");
     const vh = await page.evaluate(() => innerHeight);
     assert.ok(chart.top < vh, `at 150 % the chart starts on the first screen: top ${chart.top} of ${vh}`);
-    await page.screenshot({ path: join(SHOTS, "31-projector-150-percent.png") });
+    await page.screenshot({ path: join(SHOTS, "41-projector-150-percent.png") });
   } finally {
     await zoomed.close();
   }
@@ -82,7 +82,7 @@ test("large text for the back row: the page and the canvases' labels grow, and i
     await page.waitForFunction((c) => window.__damperlab.charts > c, charts);
     assert.equal(await page.locator("#large-text").getAttribute("aria-pressed"), "true");
     assert.equal(await page.evaluate(() => getComputedStyle(document.documentElement).fontSize), "20px");
-    await page.screenshot({ path: join(SHOTS, "32-large-text.png") });
+    await page.screenshot({ path: join(SHOTS, "42-large-text.png") });
     await page.reload();
     await page.waitForFunction(() => window.__damperlab && window.__damperlab.charts > 0);
     assert.equal(await page.locator("#large-text").getAttribute("aria-pressed"), "true", "remembered");
@@ -141,7 +141,7 @@ test("the cursor reads a peak exactly: next peak, a typed speed, a mode's freque
     assert.match(legend, /pitch — rotation \(rz\)/);
     assert.doesNotMatch(legend, /@|:y|:rz/);
     assert.match(legend, /rad/, "the pitch reads in radians");
-    await page.locator(".panel-chart").screenshot({ path: join(SHOTS, "33-chart-two-panels.png") });
+    await page.locator(".panel-chart").screenshot({ path: join(SHOTS, "43-chart-two-panels.png") });
     // Hovering a natural frequency's marker says what it is.
     const box = await rect(page, "#chart-canvas");
     await page.locator("#chart-canvas").focus();
@@ -210,7 +210,7 @@ test("on a phone a vertical swipe over the chart scrolls the page, a sideways dr
       return out;
     });
     assert.deepEqual(small, [], "every control is at least 44 × 44 CSS px");
-    await page.screenshot({ path: join(SHOTS, "34-phone-390x844.png"), fullPage: true });
+    await page.screenshot({ path: join(SHOTS, "44-phone-390x844.png"), fullPage: true });
     assert.deepEqual(errors, []);
   } finally {
     await context.close();
@@ -240,7 +240,7 @@ test("the keyboard alone reaches and uses the chart, a part's field and a mode; 
     await page.waitForFunction((f) => Number(document.querySelector("#chart-canvas").getAttribute("aria-valuenow")) > f, f0);
     await page.keyboard.press("p");
     await page.waitForFunction((f) => Number(document.querySelector("#chart-canvas").getAttribute("aria-valuenow")) !== f, f0);
-    await page.screenshot({ path: join(SHOTS, "35-keyboard-chart.png") });
+    await page.screenshot({ path: join(SHOTS, "45-keyboard-chart.png") });
     // A mode: its button by keyboard.
     await page.locator('#modes-table tr[data-mode="2"] .row-button').focus();
     await page.keyboard.press("Enter");
