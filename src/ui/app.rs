@@ -63,16 +63,18 @@ pub fn App() -> Html {
     let revision = state.revision;
     let quantity = state.view.quantity;
 
-    // Large text: the page's root font grows (every rem with it), and the canvases follow.
-    use_effect_with(state.large_text, |&on| {
-        if let Some(root) = web_sys::window()
-            .and_then(|w| w.document())
-            .and_then(|d| d.document_element())
-        {
-            let _ = root.class_list().toggle_with_force("large-text", on);
-        }
-        storage::set_large_text(on);
-    });
+    // Large text: the page's root font grows (every rem with it), and the canvases follow. The
+    // class is set here, before the children render, so that they read the new text size.
+    if let Some(root) = web_sys::window()
+        .and_then(|w| w.document())
+        .and_then(|d| d.document_element())
+        && root.class_list().contains("large-text") != state.large_text
+    {
+        let _ = root
+            .class_list()
+            .toggle_with_force("large-text", state.large_text);
+    }
+    use_effect_with(state.large_text, |&on| storage::set_large_text(on));
 
     // The latest state, for work scheduled outside a render.
     let latest = use_mut_ref(|| (*state).clone());

@@ -126,7 +126,7 @@ pub fn ChartView(props: &Props) -> Html {
                     canvas.set_width((w * dpr).round() as u32);
                     canvas.set_height((h * dpr).round() as u32);
                     let start = telemetry::now();
-                    let legibility = Legibility::new(super::font_size(Some(&canvas)), *large);
+                    let legibility = Legibility::new(super::page_font_px(*large), *large);
                     if let Ok(g) = crate::draw::chart::draw(&canvas, data, dpr, legibility) {
                         *geometry.borrow_mut() = Some(g);
                         let served = std::mem::take(&mut *inputs.borrow_mut());

@@ -233,14 +233,11 @@ pub fn GlassBox(props: &Props) -> Html {
     }
     {
         let (shown, ui) = (shown.clone(), ui.clone());
-        let body_ref = body_ref.clone();
         use_effect_with(
             (Rc::as_ptr(&shown) as usize, *size, state.large_text),
             move |&(_, (_, _, dpr), large)| {
-                let legibility = crate::draw::canvas::Legibility::new(
-                    super::font_size(body_ref.cast::<web_sys::Element>().as_ref()),
-                    large,
-                );
+                let legibility =
+                    crate::draw::canvas::Legibility::new(super::page_font_px(large), large);
                 let document = web_sys::window().and_then(|w| w.document());
                 let canvas = |id: &str| -> Option<HtmlCanvasElement> {
                     let c: HtmlCanvasElement =

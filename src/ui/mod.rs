@@ -70,6 +70,8 @@ fn observe_size(
         let element = element.clone();
         move || {
             let Some(el) = &element else { return };
+            // A new layout may come with another text size (a media query, the zoom).
+            FONT_PX.set(None);
             let rect = el.get_bounding_client_rect();
             let dpr = web_sys::window()
                 .map(|w| w.device_pixel_ratio())
@@ -113,11 +115,30 @@ pub fn focus_soon(selector: &'static str) {
     );
 }
 
-/// The computed font size (px) of `element`: the page's text size where it is (16 if unknown).
-pub(crate) fn font_size(element: Option<&web_sys::Element>) -> f64 {
-    element
-        .and_then(|e| web_sys::window()?.get_computed_style(e).ok()?)
+thread_local! {
+    /// The page's font size (px) as last read, with the large-text setting it was read under;
+    /// forgotten on every resize. Reading a computed style forces the browser to resolve
+    /// styles, which a redraw per pointer move must not pay.
+    static FONT_PX: std::cell::Cell<Option<(bool, f64)>> = const { std::cell::Cell::new(None) };
+}
+
+/// The page's text size (px): the root element's computed font size (16 if unknown), read
+/// once per layout and large-text setting. The canvases' text follows it.
+pub(crate) fn page_font_px(large: bool) -> f64 {
+    if let Some((l, px)) = FONT_PX.get()
+        && l == large
+    {
+        return px;
+    }
+    let px = web_sys::window()
+        .and_then(|w| {
+            let root = w.document()?.document_element()?;
+            w.get_computed_style(&root).ok()?
+        })
         .and_then(|style| style.get_property_value("font-size").ok())
         .and_then(|v| v.trim_end_matches("px").parse::<f64>().ok())
-        .unwrap_or(16.0)
+        .filter(|v| v.is_finite() && *v > 0.0)
+        .unwrap_or(16.0);
+    FONT_PX.set(Some((large, px)));
+    px
 }

@@ -140,10 +140,7 @@ pub fn ModelView(props: &Props) -> Html {
             };
             p.scale = display_scale(&p.file, &p.model, &dofs, &p.motion, s.view.amplitude);
             p.dofs = Some(dofs);
-            let legibility = Legibility::new(
-                super::font_size(p.canvas.as_ref().map(|c| c.as_ref())),
-                s.large_text,
-            );
+            let legibility = Legibility::new(super::page_font_px(s.large_text), s.large_text);
             let refit_text = legibility != p.legibility;
             p.legibility = legibility;
             // Another model fits at once; an edit that changes the outline (or a larger
