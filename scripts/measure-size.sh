@@ -1,10 +1,10 @@
 #!/usr/bin/env bash
 # Builds the page for release and prints the size of every file of dist/: raw, gzip -9 and
-# brotli -q 11 (what a static host serves), and the totals. Goal: the whole page ≤ 250 KB brotli.
+# brotli -q 11 (what a static host serves), and the totals. Budget: the whole page ≤ 300 KB brotli.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 . .ci/setup.sh
-trunk build --release --offline --locked >/dev/null 2>&1 || trunk build --release --offline --locked
+scripts/trunk.sh build --release --offline --locked >/dev/null 2>&1 || scripts/trunk.sh build --release --offline --locked
 printf "%-34s %10s %10s %10s\n" file raw gzip brotli
 total_raw=0; total_gz=0; total_br=0
 for f in $(cd dist && ls); do
@@ -13,4 +13,4 @@ for f in $(cd dist && ls); do
   printf "%-34s %10d %10d %10d\n" "$f" "$raw" "$gz" "$br"
 done
 printf "%-34s %10d %10d %10d\n" "total" "$total_raw" "$total_gz" "$total_br"
-awk -v b="$total_br" 'BEGIN { printf "whole page: %.1f KB brotli (goal 250 KB)\n", b / 1000 }'
+awk -v b="$total_br" 'BEGIN { printf "whole page: %.1f KB brotli (budget 300 KB)\n", b / 1000 }'

@@ -5,4 +5,4 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 . .ci/setup.sh
-exec trunk serve --offline --locked "$@"
+exec scripts/trunk.sh serve --offline --locked "$@"

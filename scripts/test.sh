@@ -18,7 +18,7 @@ step cargo clippy --locked --target wasm32-unknown-unknown --lib --bins -- -D wa
 step cargo test --locked
 step cargo test --locked --target wasm32-unknown-unknown --tests
 step cargo build --locked --bin damperlab
-step trunk build --release --offline --locked
+step scripts/trunk.sh build --release --offline --locked
 export NODE_PATH="$DAMPERLAB_TOOLS/npm/node_modules"
 export DAMPERLAB_CLI="$PWD/target/debug/damperlab"
 export SHOTS="${SHOTS:-$PWD/e2e/screenshots}"
