@@ -5,6 +5,12 @@ fn main() {
     std::process::exit(2);
 }
 
+// The page's allocator: Talc is a few KB smaller than the standard library's dlmalloc, and no
+// slower for the solver's many small matrices (see README, "The page").
+#[cfg(target_arch = "wasm32")]
+#[global_allocator]
+static ALLOCATOR: talc::wasm::WasmDynamicTalc = talc::wasm::new_wasm_dynamic_allocator();
+
 #[cfg(target_arch = "wasm32")]
 fn main() {
     damperlab::ui::start();
