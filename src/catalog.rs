@@ -1,6 +1,7 @@
 //! The built-in models, compiled in: one list that the app's menu and the tests both use
 //! (tests under Node have no file system).
 
+use crate::model::file::json_text;
 use crate::model::{Model, ModelError, ModelFile};
 
 /// A built-in model: its file name in `models/` (without `.json`) and its text.
@@ -50,13 +51,12 @@ pub fn load(slug: &str) -> Result<(ModelFile, Model), ModelError> {
 /// Reads the catalog each time (a fraction of a millisecond): call it when it matters (a link
 /// is made, another model opens), not on every frame.
 pub fn unchanged(file: &ModelFile) -> Option<&'static str> {
-    let json = serde_json::to_string(file).ok()?;
+    let json = json_text(file, false);
     MODELS.iter().find_map(|entry| {
         let builtin = ModelFile::from_json(entry.json).ok()?;
         // Equality of the written JSON is equality of every number's bits (shortest
         // round-trip printing), which `==` on f64 is not (0.0 == -0.0).
-        (builtin.name == file.name && serde_json::to_string(&builtin).ok()? == json)
-            .then_some(entry.slug)
+        (builtin.name == file.name && json_text(&builtin, false) == json).then_some(entry.slug)
     })
 }
 

@@ -2,7 +2,8 @@
 //! (1e-300 to 1e300 with full mantissas, subnormals, both zeros, the extremes, random bit
 //! patterns) survives `to_json` → `from_json` and `to_value` → `from_value`; number texts are
 //! read with correct rounding (the model reader parses each number's text itself); numbers
-//! beyond f64's range are refused by name.
+//! beyond f64's range are refused by name. The crate's one JSON writer (`json_text`) writes
+//! exactly what serde_json's `to_string` and `to_string_pretty` write.
 
 mod common;
 
@@ -137,4 +138,35 @@ fn numbers_beyond_f64_are_refused_by_name() {
             "{literal}: {e}"
         );
     }
+}
+
+/// `json_text` (one serializer type for both layouts, so that the page links one copy of the
+/// model's serialization) writes byte for byte what serde_json's own functions write: every
+/// built-in model, a generated chain with dashpots, and models carrying numbers across f64's
+/// range.
+#[wasm_bindgen_test(unsupported = test)]
+fn the_one_json_writer_writes_what_serde_json_writes() {
+    use damperlab::model::file::json_text;
+    let mut files: Vec<ModelFile> = catalog::MODELS
+        .iter()
+        .map(|e| ModelFile::from_json(e.json).unwrap())
+        .collect();
+    files.push(catalog::generated_chain(5, true));
+    files.extend(values().into_iter().step_by(7).map(carrying));
+    for file in &files {
+        let pretty = serde_json::to_string_pretty(file).unwrap();
+        assert_eq!(json_text(file, true), pretty);
+        assert_eq!(file.to_json(), pretty + "\n");
+        assert_eq!(json_text(file, false), serde_json::to_string(file).unwrap());
+    }
+    // Empty containers and nesting, which the pretty layout writes specially.
+    let value = serde_json::json!({"a": [], "b": {}, "c": [[1, {"d": []}], {}], "e": "\u{e9}\"\n"});
+    assert_eq!(
+        json_text(&value, true),
+        serde_json::to_string_pretty(&value).unwrap()
+    );
+    assert_eq!(
+        json_text(&value, false),
+        serde_json::to_string(&value).unwrap()
+    );
 }

@@ -51,8 +51,7 @@ pub fn encode(file: &ModelFile, source: &Source) -> String {
         source,
         model: file,
     };
-    // (Not `expect`, which would link the error's Debug into the page.)
-    serde_json::to_string(&envelope).unwrap_or_default()
+    crate::model::file::json_text(&envelope, false)
 }
 
 /// What a stored text holds.

@@ -423,12 +423,7 @@ impl ModelFile {
 
     /// The model as pretty-printed JSON, the form kept in files.
     pub fn to_json(&self) -> String {
-        // Serializing plain data with string keys cannot fail.
-        // (`unreachable!` rather than `expect`, which would link the error's Debug into the page.)
-        match serde_json::to_string_pretty(self) {
-            Ok(text) => text + "\n",
-            Err(_) => unreachable!("a model always serializes"),
-        }
+        json_text(self, true) + "\n"
     }
 
     /// The model as a JSON value.
@@ -437,6 +432,53 @@ impl ModelFile {
             Ok(value) => value,
             Err(_) => unreachable!("a model always serializes"),
         }
+    }
+}
+
+/// `value` as JSON text, pretty-printed (serde_json's two-space layout) or compact, exactly as
+/// `serde_json::to_string_pretty` or `to_string` write it. Every model text the crate writes
+/// goes through here: one serializer type, so the page links one copy of each type's
+/// serialization, not one per layout. Plain data with string keys (what the crate writes)
+/// always serializes; should a value not, the text is empty.
+pub fn json_text<T: Serialize + ?Sized>(value: &T, pretty: bool) -> String {
+    let mut out = Vec::with_capacity(256);
+    let layout = Layout(pretty.then(serde_json::ser::PrettyFormatter::new));
+    let mut serializer = serde_json::Serializer::with_formatter(&mut out, layout);
+    if value.serialize(&mut serializer).is_err() {
+        return String::new();
+    }
+    // serde_json writes UTF-8 only.
+    String::from_utf8(out).unwrap_or_default()
+}
+
+/// serde_json's pretty layout when it holds one, else the compact one (whose methods are the
+/// trait's defaults).
+struct Layout(Option<serde_json::ser::PrettyFormatter<'static>>);
+
+/// Forwards the methods that [`serde_json::ser::PrettyFormatter`] overrides.
+macro_rules! layout_methods {
+    ($($name:ident($($arg:ident: $ty:ty),*);)*) => {$(
+        fn $name<W: ?Sized + std::io::Write>(&mut self, w: &mut W $(, $arg: $ty)*) -> std::io::Result<()> {
+            match &mut self.0 {
+                Some(p) => p.$name(w $(, $arg)*),
+                None => serde_json::ser::CompactFormatter.$name(w $(, $arg)*),
+            }
+        }
+    )*};
+}
+
+impl serde_json::ser::Formatter for Layout {
+    layout_methods! {
+        begin_array();
+        end_array();
+        begin_array_value(first: bool);
+        end_array_value();
+        begin_object();
+        end_object();
+        begin_object_key(first: bool);
+        end_object_key();
+        begin_object_value();
+        end_object_value();
     }
 }
 

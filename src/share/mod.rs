@@ -207,10 +207,8 @@ pub fn link(file: &ModelFile, view: &LinkView) -> String {
 
 /// The full link: `#m1.<data>` and the view.
 pub fn full_link(file: &ModelFile, view: &LinkView) -> String {
-    // Plain data with string keys always serializes (no `expect`: its message would be linked
-    // into the page).
-    let json = serde_json::to_vec(file).unwrap_or_default();
-    let data = miniz_oxide::deflate::compress_to_vec_zlib(&json, LEVEL);
+    let json = crate::model::file::json_text(file, false);
+    let data = miniz_oxide::deflate::compress_to_vec_zlib(json.as_bytes(), LEVEL);
     let mut out = format!("#m{LINK_VERSION}.");
     BASE64.encode_string(&data, &mut out);
     write_view(&mut out, view);
