@@ -68,7 +68,8 @@ pub enum Stored {
 
 /// Reads a stored envelope.
 pub fn decode(text: &str) -> Stored {
-    let value: Value = match serde_json::from_str(text) {
+    // (Bytes: the page's one JSON parser, see `ModelFile::from_json`.)
+    let value: Value = match serde_json::from_slice(text.as_bytes()) {
         Ok(v) => v,
         Err(e) => return Stored::Unreadable(format!("it is not valid JSON ({e})")),
     };

@@ -364,7 +364,9 @@ impl ModelFile {
                 ),
             ));
         }
-        let value: Value = serde_json::from_str(text).map_err(|e| {
+        // Bytes, not `from_str`: the same reading for UTF-8 text, and every JSON the crate reads
+        // (files, autosave, links' inflated bytes) then shares one parser in the page.
+        let value: Value = serde_json::from_slice(text.as_bytes()).map_err(|e| {
             let location = Location {
                 line_column: Some((e.line(), e.column())),
                 ..Location::default()
