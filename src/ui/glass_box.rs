@@ -134,89 +134,88 @@ pub fn GlassBox(props: &Props) -> Html {
     };
     let cursor = (view == Some(View::Method)).then_some(r.key.excitation_bits);
     let mode = (view == Some(View::Energy)).then_some(state.view.mode);
+    // What the shown text depends on; the canvases and the focus follow it (a key, not the
+    // text's address, which a new text may reuse once the old one is freed).
+    let shown_key = (view, revision, *version, cursor, mode, r.key.refined);
     let shown = {
         let (r, ui, steps, response) = (r.clone(), ui.clone(), steps.clone(), response.clone());
-        use_memo(
-            (view, revision, *version, cursor, mode, r.key.refined),
-            move |_| {
-                let mut out = String::new();
-                let mut parts = Vec::new();
-                let mut u = ui.borrow_mut();
-                let (mut bars, mut period) = (None, None);
-                let failed = |out: &mut String, why: &str| {
-                    out.push_str("<p class=\"muted\">");
-                    markup::escape(out, why);
-                    out.push_str("</p>");
-                };
-                let analysis = r.analysis.as_ref().as_ref();
-                match (view, analysis) {
-                    (None, _) => {}
-                    (Some(_), Err(e)) => failed(&mut out, &format!("No analysis: {e}")),
-                    (Some(View::Method), Ok(a)) => match steps.as_ref() {
-                        Some(s) => {
-                            let exact: Option<Vec<Option<f64>>> =
-                                r.damping().map(|d| d.iter().map(|m| m.ratio).collect());
-                            let list =
-                                modal_amplitudes(&r.model, &a.assembly, &a.modes, r.excitation_hz);
-                            let ids: Vec<String> =
-                                r.model.springs.iter().map(|l| l.id.clone()).collect();
-                            let input = MethodInput {
-                                steps: s,
-                                ids: &ids,
-                                spring: u.spring,
-                                damping: &damping_table(s, exact.as_deref()),
-                                amplitudes: &amplitude_table(&list, &a.modes),
-                                cursor_hz: r.excitation_hz,
-                            };
-                            parts = markup::method(&input, &mut u.windows);
-                        }
-                        None => {
-                            failed(&mut out, "No matrices: the model has no degree of freedom.")
-                        }
-                    },
-                    (Some(View::Energy), Ok(a)) => match r.energy() {
-                        Some(e) if !a.modes.is_empty() => markup::energy(
+        use_memo(shown_key, move |_| {
+            let mut out = String::new();
+            let mut parts = Vec::new();
+            let mut u = ui.borrow_mut();
+            let (mut bars, mut period) = (None, None);
+            let failed = |out: &mut String, why: &str| {
+                out.push_str("<p class=\"muted\">");
+                markup::escape(out, why);
+                out.push_str("</p>");
+            };
+            let analysis = r.analysis.as_ref().as_ref();
+            match (view, analysis) {
+                (None, _) => {}
+                (Some(_), Err(e)) => failed(&mut out, &format!("No analysis: {e}")),
+                (Some(View::Method), Ok(a)) => match steps.as_ref() {
+                    Some(s) => {
+                        let exact: Option<Vec<Option<f64>>> =
+                            r.damping().map(|d| d.iter().map(|m| m.ratio).collect());
+                        let list =
+                            modal_amplitudes(&r.model, &a.assembly, &a.modes, r.excitation_hz);
+                        let ids: Vec<String> =
+                            r.model.springs.iter().map(|l| l.id.clone()).collect();
+                        let input = MethodInput {
+                            steps: s,
+                            ids: &ids,
+                            spring: u.spring,
+                            damping: &damping_table(s, exact.as_deref()),
+                            amplitudes: &amplitude_table(&list, &a.modes),
+                            cursor_hz: r.excitation_hz,
+                        };
+                        parts = markup::method(&input, &mut u.windows);
+                    }
+                    None => failed(&mut out, "No matrices: the model has no degree of freedom."),
+                },
+                (Some(View::Energy), Ok(a)) => match r.energy() {
+                    Some(e) if !a.modes.is_empty() => markup::energy(
+                        &mut out,
+                        &r.model,
+                        &e,
+                        &uncoupled(&a.assembly),
+                        &a.modes,
+                        state_mode(mode, a.modes.len()),
+                        &mut u.windows,
+                    ),
+                    _ => failed(&mut out, "No modes: the model has no degree of freedom."),
+                },
+                (Some(View::Periodic), Ok(a)) => match response.as_ref() {
+                    Some(Ok(p)) => {
+                        let k = u.output.min(r.probes.len().saturating_sub(1));
+                        let per = r
+                            .probes
+                            .get(k)
+                            .map(|probe| Rc::new(output_period(&r.model, &a.assembly, p, probe)));
+                        let warnings =
+                            poles_known.then(|| near_resonance_warnings(&p.near_resonance));
+                        markup::periodic(
                             &mut out,
-                            &r.model,
-                            &e,
-                            &uncoupled(&a.assembly),
-                            &a.modes,
-                            state_mode(mode, a.modes.len()),
-                            &mut u.windows,
-                        ),
-                        _ => failed(&mut out, "No modes: the model has no degree of freedom."),
-                    },
-                    (Some(View::Periodic), Ok(a)) => match response.as_ref() {
-                        Some(Ok(p)) => {
-                            let k = u.output.min(r.probes.len().saturating_sub(1));
-                            let per = r.probes.get(k).map(|probe| {
-                                Rc::new(output_period(&r.model, &a.assembly, p, probe))
-                            });
-                            let warnings =
-                                poles_known.then(|| near_resonance_warnings(&p.near_resonance));
-                            markup::periodic(
-                                &mut out,
-                                p,
-                                warnings.as_deref(),
-                                &r.probes,
-                                k,
-                                per.as_deref(),
-                            );
-                            bars = Some(Rc::new(load_harmonics(&r.model)));
-                            period = per;
-                        }
-                        Some(Err(why)) => failed(&mut out, &format!("No periodic response: {why}")),
-                        None => {}
-                    },
-                }
-                parts.push(out);
-                Shown {
-                    html: parts.into_iter().map(AttrValue::from).collect(),
-                    bars,
-                    period,
-                }
-            },
-        )
+                            p,
+                            warnings.as_deref(),
+                            &r.probes,
+                            k,
+                            per.as_deref(),
+                        );
+                        bars = Some(Rc::new(load_harmonics(&r.model)));
+                        period = per;
+                    }
+                    Some(Err(why)) => failed(&mut out, &format!("No periodic response: {why}")),
+                    None => {}
+                },
+            }
+            parts.push(out);
+            Shown {
+                html: parts.into_iter().map(AttrValue::from).collect(),
+                bars,
+                period,
+            }
+        })
     };
 
     // The canvases are drawn after the text is in place, and again when the panel resizes;
@@ -233,35 +232,32 @@ pub fn GlassBox(props: &Props) -> Html {
     }
     {
         let (shown, ui) = (shown.clone(), ui.clone());
-        use_effect_with(
-            (Rc::as_ptr(&shown) as usize, *size),
-            move |&(_, (_, _, dpr))| {
-                let document = web_sys::window().and_then(|w| w.document());
-                let canvas = |id: &str| -> Option<HtmlCanvasElement> {
-                    let c: HtmlCanvasElement =
-                        document.as_ref()?.get_element_by_id(id)?.dyn_into().ok()?;
-                    let rect = Element::get_bounding_client_rect(&c);
-                    (rect.width() > 0.0).then(|| {
-                        c.set_width((rect.width() * dpr).round() as u32);
-                        c.set_height((rect.height() * dpr).round() as u32);
-                        c
-                    })
-                };
-                if let (Some(bars), Some(c)) = (&shown.bars, canvas("periodic-harmonics")) {
-                    let _ = draw_harmonics(&c, bars, dpr);
-                }
-                if let (Some(period), Some(c)) = (&shown.period, canvas("periodic-period")) {
-                    let _ = draw_period(&c, period, dpr);
-                }
-                if let Some(selector) = ui.borrow_mut().refocus.take()
-                    && let Some(el) = document
-                        .and_then(|d| d.query_selector(&selector).ok().flatten())
-                        .and_then(|e| e.dyn_into::<HtmlElement>().ok())
-                {
-                    let _ = el.focus();
-                }
-            },
-        );
+        use_effect_with((shown_key, *size), move |&(_, (_, _, dpr))| {
+            let document = web_sys::window().and_then(|w| w.document());
+            let canvas = |id: &str| -> Option<HtmlCanvasElement> {
+                let c: HtmlCanvasElement =
+                    document.as_ref()?.get_element_by_id(id)?.dyn_into().ok()?;
+                let rect = Element::get_bounding_client_rect(&c);
+                (rect.width() > 0.0).then(|| {
+                    c.set_width((rect.width() * dpr).round() as u32);
+                    c.set_height((rect.height() * dpr).round() as u32);
+                    c
+                })
+            };
+            if let (Some(bars), Some(c)) = (&shown.bars, canvas("periodic-harmonics")) {
+                let _ = draw_harmonics(&c, bars, dpr);
+            }
+            if let (Some(period), Some(c)) = (&shown.period, canvas("periodic-period")) {
+                let _ = draw_period(&c, period, dpr);
+            }
+            if let Some(selector) = ui.borrow_mut().refocus.take()
+                && let Some(el) = document
+                    .and_then(|d| d.query_selector(&selector).ok().flatten())
+                    .and_then(|e| e.dyn_into::<HtmlElement>().ok())
+            {
+                let _ = el.focus();
+            }
+        });
     }
 
     // Delegated events of the text: choose a spring, move a window, choose an output.
