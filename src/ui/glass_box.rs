@@ -134,89 +134,88 @@ pub fn GlassBox(props: &Props) -> Html {
     };
     let cursor = (view == Some(View::Method)).then_some(r.key.excitation_bits);
     let mode = (view == Some(View::Energy)).then_some(state.view.mode);
+    // What the shown text depends on; the canvases and the focus follow it (a key, not the
+    // text's address, which a new text may reuse once the old one is freed).
+    let shown_key = (view, revision, *version, cursor, mode, r.key.refined);
     let shown = {
         let (r, ui, steps, response) = (r.clone(), ui.clone(), steps.clone(), response.clone());
-        use_memo(
-            (view, revision, *version, cursor, mode, r.key.refined),
-            move |_| {
-                let mut out = String::new();
-                let mut parts = Vec::new();
-                let mut u = ui.borrow_mut();
-                let (mut bars, mut period) = (None, None);
-                let failed = |out: &mut String, why: &str| {
-                    out.push_str("<p class=\"muted\">");
-                    markup::escape(out, why);
-                    out.push_str("</p>");
-                };
-                let analysis = r.analysis.as_ref().as_ref();
-                match (view, analysis) {
-                    (None, _) => {}
-                    (Some(_), Err(e)) => failed(&mut out, &format!("No analysis: {e}")),
-                    (Some(View::Method), Ok(a)) => match steps.as_ref() {
-                        Some(s) => {
-                            let exact: Option<Vec<Option<f64>>> =
-                                r.damping().map(|d| d.iter().map(|m| m.ratio).collect());
-                            let list =
-                                modal_amplitudes(&r.model, &a.assembly, &a.modes, r.excitation_hz);
-                            let ids: Vec<String> =
-                                r.model.springs.iter().map(|l| l.id.clone()).collect();
-                            let input = MethodInput {
-                                steps: s,
-                                ids: &ids,
-                                spring: u.spring,
-                                damping: &damping_table(s, exact.as_deref()),
-                                amplitudes: &amplitude_table(&list, &a.modes),
-                                cursor_hz: r.excitation_hz,
-                            };
-                            parts = markup::method(&input, &mut u.windows);
-                        }
-                        None => {
-                            failed(&mut out, "No matrices: the model has no degree of freedom.")
-                        }
-                    },
-                    (Some(View::Energy), Ok(a)) => match r.energy() {
-                        Some(e) if !a.modes.is_empty() => markup::energy(
+        use_memo(shown_key, move |_| {
+            let mut out = String::new();
+            let mut parts = Vec::new();
+            let mut u = ui.borrow_mut();
+            let (mut bars, mut period) = (None, None);
+            let failed = |out: &mut String, why: &str| {
+                out.push_str("<p class=\"muted\">");
+                markup::escape(out, why);
+                out.push_str("</p>");
+            };
+            let analysis = r.analysis.as_ref().as_ref();
+            match (view, analysis) {
+                (None, _) => {}
+                (Some(_), Err(e)) => failed(&mut out, &format!("No analysis: {e}")),
+                (Some(View::Method), Ok(a)) => match steps.as_ref() {
+                    Some(s) => {
+                        let exact: Option<Vec<Option<f64>>> =
+                            r.damping().map(|d| d.iter().map(|m| m.ratio).collect());
+                        let list =
+                            modal_amplitudes(&r.model, &a.assembly, &a.modes, r.excitation_hz);
+                        let ids: Vec<String> =
+                            r.model.springs.iter().map(|l| l.id.clone()).collect();
+                        let input = MethodInput {
+                            steps: s,
+                            ids: &ids,
+                            spring: u.spring,
+                            damping: &damping_table(s, exact.as_deref()),
+                            amplitudes: &amplitude_table(&list, &a.modes),
+                            cursor_hz: r.excitation_hz,
+                        };
+                        parts = markup::method(&input, &mut u.windows);
+                    }
+                    None => failed(&mut out, "No matrices: the model has no degree of freedom."),
+                },
+                (Some(View::Energy), Ok(a)) => match r.energy() {
+                    Some(e) if !a.modes.is_empty() => markup::energy(
+                        &mut out,
+                        &r.model,
+                        &e,
+                        &uncoupled(&a.assembly),
+                        &a.modes,
+                        state_mode(mode, a.modes.len()),
+                        &mut u.windows,
+                    ),
+                    _ => failed(&mut out, "No modes: the model has no degree of freedom."),
+                },
+                (Some(View::Periodic), Ok(a)) => match response.as_ref() {
+                    Some(Ok(p)) => {
+                        let k = u.output.min(r.probes.len().saturating_sub(1));
+                        let per = r
+                            .probes
+                            .get(k)
+                            .map(|probe| Rc::new(output_period(&r.model, &a.assembly, p, probe)));
+                        let warnings =
+                            poles_known.then(|| near_resonance_warnings(&p.near_resonance));
+                        markup::periodic(
                             &mut out,
-                            &r.model,
-                            &e,
-                            &uncoupled(&a.assembly),
-                            &a.modes,
-                            state_mode(mode, a.modes.len()),
-                            &mut u.windows,
-                        ),
-                        _ => failed(&mut out, "No modes: the model has no degree of freedom."),
-                    },
-                    (Some(View::Periodic), Ok(a)) => match response.as_ref() {
-                        Some(Ok(p)) => {
-                            let k = u.output.min(r.probes.len().saturating_sub(1));
-                            let per = r.probes.get(k).map(|probe| {
-                                Rc::new(output_period(&r.model, &a.assembly, p, probe))
-                            });
-                            let warnings =
-                                poles_known.then(|| near_resonance_warnings(&p.near_resonance));
-                            markup::periodic(
-                                &mut out,
-                                p,
-                                warnings.as_deref(),
-                                &r.probes,
-                                k,
-                                per.as_deref(),
-                            );
-                            bars = Some(Rc::new(load_harmonics(&r.model)));
-                            period = per;
-                        }
-                        Some(Err(why)) => failed(&mut out, &format!("No periodic response: {why}")),
-                        None => {}
-                    },
-                }
-                parts.push(out);
-                Shown {
-                    html: parts.into_iter().map(AttrValue::from).collect(),
-                    bars,
-                    period,
-                }
-            },
-        )
+                            p,
+                            warnings.as_deref(),
+                            &r.probes,
+                            k,
+                            per.as_deref(),
+                        );
+                        bars = Some(Rc::new(load_harmonics(&r.model)));
+                        period = per;
+                    }
+                    Some(Err(why)) => failed(&mut out, &format!("No periodic response: {why}")),
+                    None => {}
+                },
+            }
+            parts.push(out);
+            Shown {
+                html: parts.into_iter().map(AttrValue::from).collect(),
+                bars,
+                period,
+            }
+        })
     };
 
     // The canvases are drawn after the text is in place, and again when the panel resizes;
@@ -234,7 +233,7 @@ pub fn GlassBox(props: &Props) -> Html {
     {
         let (shown, ui) = (shown.clone(), ui.clone());
         use_effect_with(
-            (Rc::as_ptr(&shown) as usize, *size, state.large_text),
+            (shown_key, *size, state.large_text),
             move |&(_, (_, _, dpr), large)| {
                 let legibility =
                     crate::draw::canvas::Legibility::new(super::page_font_px(large), large);
