@@ -240,7 +240,7 @@ pub fn App() -> Html {
         }
         let excitation = design_cursor;
         let cursor = matches!(designer.target, DesignTarget::Cursor).then(|| excitation.to_bits());
-        use_memo((computed.revision, designer.clone(), cursor), move |_| {
+        use_counted_memo((computed.revision, designer.clone(), cursor), move |_| {
             if !designer.open {
                 return None;
             }
@@ -250,33 +250,29 @@ pub fn App() -> Html {
                 .then(|| plan(&designer, &computed.file, &computed.model, a, excitation))
         })
     };
+    // What the response is of: the comparisons follow its frequencies and quantity.
+    let response_key = (computed.revision, computed.quantity, refined.is_some());
     let preview = {
         let (plan, computed, response) = (plan.clone(), computed.clone(), response.clone());
-        use_memo(
-            (Rc::as_ptr(&plan) as usize, Rc::as_ptr(&response) as usize),
-            move |_| {
-                let Some(Ok(p)) = plan.as_ref() else {
-                    return None;
-                };
-                let r = response.as_ref().as_ref()?;
-                compare(
-                    &p.file,
-                    &computed.model,
-                    &computed.probes,
-                    &r.frequencies_hz,
-                    r.quantity,
-                )
-            },
-        )
+        use_counted_memo((plan.1, response_key), move |_| {
+            let Some(Ok(p)) = plan.0.as_ref() else {
+                return None;
+            };
+            let r = response.as_ref().as_ref()?;
+            compare(
+                &p.file,
+                &computed.model,
+                &computed.probes,
+                &r.frequencies_hz,
+                r.quantity,
+            )
+        })
     };
     let baseline = {
         let (base, computed, response) =
             (state.baseline.clone(), computed.clone(), response.clone());
-        let key = base
-            .as_ref()
-            .map(|b| Rc::as_ptr(&b.file) as usize)
-            .unwrap_or(0);
-        use_memo((key, Rc::as_ptr(&response) as usize), move |_| {
+        // The baseline by its contents' identity: a pinned model is another Baseline value.
+        use_counted_memo((base.clone(), response_key), move |_| {
             let b = base.as_ref()?;
             let r = response.as_ref().as_ref()?;
             compare(
@@ -305,11 +301,11 @@ pub fn App() -> Html {
             state.designer.speed_factor(),
         );
         let poles = refined.as_ref().map(|r| r.poles.clone());
-        use_memo(
+        use_counted_memo(
             (
-                Rc::as_ptr(&plan) as usize,
-                Rc::as_ptr(&preview) as usize,
-                Rc::as_ptr(&baseline) as usize,
+                plan.1,
+                preview.1,
+                baseline.1,
                 output,
                 direction.to_bits(),
                 speed.to_bits(),
@@ -318,7 +314,7 @@ pub fn App() -> Html {
             move |_| {
                 effects_view(
                     &computed,
-                    (&plan, &preview, &baseline),
+                    (&plan.0, &preview.0, &baseline.0),
                     base.as_ref(),
                     (output, direction, speed),
                     poles,
@@ -333,10 +329,10 @@ pub fn App() -> Html {
             quantity: computed.quantity,
             excitation_bits: excitation.to_bits(),
             refined: refined.is_some(),
-            plan: Rc::as_ptr(&plan) as usize,
-            preview: Rc::as_ptr(&preview) as usize,
-            baseline: Rc::as_ptr(&baseline) as usize,
-            effects: Rc::as_ptr(&effects) as usize,
+            plan: plan.1,
+            preview: preview.1,
+            baseline: baseline.1,
+            effects: effects.1,
         },
         model: computed.model.clone(),
         analysis: computed.analysis.clone(),
@@ -348,10 +344,10 @@ pub fn App() -> Html {
         exact_poles: refined.as_ref().map(|r| r.poles.clone()),
         derived: computed.derived.clone(),
         inputs: computed.inputs.clone(),
-        plan: plan.clone(),
-        preview: preview.clone(),
-        baseline: baseline.clone(),
-        effects: effects.clone(),
+        plan: plan.0.clone(),
+        preview: preview.0.clone(),
+        baseline: baseline.0.clone(),
+        effects: effects.0.clone(),
     };
 
     // Autosave: a while after the last edit, and when a drag ends.
@@ -398,8 +394,9 @@ pub fn App() -> Html {
     // menu offer it back), before autosave stores the new one in its place.
     {
         // The reducer says which model was left ([`AppState::kept`]); this keeps it.
+        // Keyed by the document it was left for (a value's address is no key: it is reused).
         let kept = state.kept.clone();
-        use_effect_with(kept.as_ref().map(|k| Rc::as_ptr(k) as usize), move |_| {
+        use_effect_with((state.document, kept.is_some()), move |_| {
             if let Some(k) = kept {
                 storage::park(&k.0, &k.1);
             }
@@ -762,4 +759,21 @@ fn effects_view(
             target,
         ),
     })
+}
+
+/// A memo with a generation that goes up each time it is recomputed, the key of what derives
+/// from it. (A value's address is no key: the memo frees the old value before it makes the new
+/// one, which may land at the same address.)
+#[hook]
+fn use_counted_memo<T: 'static, D: PartialEq + 'static>(
+    deps: D,
+    f: impl FnOnce(&D) -> T,
+) -> (Rc<T>, u64) {
+    let generation = use_mut_ref(|| 0u64);
+    let memo = use_memo(deps, move |d| {
+        let next = *generation.borrow() + 1;
+        *generation.borrow_mut() = next;
+        (Rc::new(f(d)), next)
+    });
+    (memo.0.clone(), memo.1)
 }

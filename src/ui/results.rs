@@ -193,11 +193,11 @@ pub struct ResultsKey {
     pub quantity: Quantity,
     pub excitation_bits: u64,
     pub refined: bool,
-    /// The designer's plan and the comparisons, by identity.
-    pub plan: usize,
-    pub preview: usize,
-    pub baseline: usize,
-    pub effects: usize,
+    /// The designer's plan and the comparisons, by generation (each recompute counts one).
+    pub plan: u64,
+    pub preview: u64,
+    pub baseline: u64,
+    pub effects: u64,
 }
 
 #[derive(Clone)]
