@@ -744,6 +744,14 @@ fn periodic(args: &PeriodicArgs) -> Result<String, Failure> {
     Ok(text)
 }
 
+/// The generalized harmonic forces `F(ω) = constant + ω² per_omega2` as `[re, im]` pairs.
+fn harmonic_loads_json(f: &solver::Excitation) -> Value {
+    let pairs = |v: &nalgebra::DVector<crate::model::C64>| -> Vec<[f64; 2]> {
+        v.iter().map(|c| [c.re, c.im]).collect()
+    };
+    json!({"constant": pairs(&f.constant), "per_omega2": pairs(&f.per_omega2)})
+}
+
 fn matrices(args: &FileArgs) -> Result<String, Failure> {
     let (_, model) = load(args)?;
     let asm = solver::Assembly::new(&model);
@@ -778,7 +786,9 @@ fn matrices(args: &FileArgs) -> Result<String, Failure> {
             "G_d": g_d.iter().copied().collect::<Vec<f64>>(),
             "C": mat(&asm.damping),
             "rayleigh": {"alpha": asm.alpha, "beta": asm.beta},
-            "convention": "K = Aᵀ diag(G) A; C = αM + βK + A_dᵀ diag(G_d) A_d; three rows per link (its x, y and rotation)",
+            "F": harmonic_loads_json(&asm.harmonic_forces(&model)),
+            "frequencies_hz": solver::base_grid(&model.sweep),
+            "convention": "K = Aᵀ diag(G) A; C = αM + βK + A_dᵀ diag(G_d) A_d; three rows per link (its x, y and rotation); F(ω) = constant + ω² per_omega2, entries [re, im]",
         })));
     }
     let mut text = String::new();

@@ -180,7 +180,14 @@ fn participates(row: impl Iterator<Item = (usize, f64)>, shape: &[f64]) -> bool 
 /// `1/z` by Smith's method, which does not square |z| (num-complex's `inv` does, and so
 /// underflows to an infinite result for a free body at 1e-100 Hz, where ω² ≈ 4e-199).
 fn reciprocal(z: C64) -> C64 {
-    if z.re.abs() >= z.im.abs() {
+    let (a, b) = (z.re.abs(), z.im.abs());
+    let big = a.max(b);
+    if (1e-150..=1e150).contains(&big) {
+        // |z|² neither overflows nor underflows: one division.
+        let inv = 1.0 / (z.re * z.re + z.im * z.im);
+        return C64::new(z.re * inv, -z.im * inv);
+    }
+    if a >= b {
         let r = z.im / z.re;
         let d = z.re + z.im * r;
         C64::new(1.0 / d, -r / d)
@@ -361,29 +368,33 @@ impl<'a> Harmonic<'a> {
     }
 
     /// `(I + iωG V D⁻¹ Vᵀ)⁻¹ iωG t` for the Woodbury correction, given `s_ab = (V D⁻¹ Vᵀ)_ab`
-    /// through `s(a, b)` and `t = V D⁻¹ p`. `None` if the small system is singular.
+    /// (a ≤ b) through `s(a, b)` and `t = V D⁻¹ p`, into `small.rhs`. `false` if the small
+    /// system is singular.
     fn woodbury_core(
         &self,
         omega: f64,
         s: impl Fn(usize, usize) -> C64,
         t: impl Fn(usize) -> C64,
-    ) -> Option<Vec<C64>> {
+        small: &mut SmallSystem,
+    ) -> bool {
         let r = self.g.len();
         let iw = C64::new(0.0, omega);
-        let mut system = vec![C64::new(0.0, 0.0); r * r];
-        let mut rhs = vec![C64::new(0.0, 0.0); r];
-        // Each row's size: that of its terms, 1 and iωg s, before they cancel.
-        let mut size = vec![1.0f64; r];
+        let SmallSystem { system, rhs, size } = small;
         for a in 0..r {
             let scale = iw * self.g[a];
             rhs[a] = scale * t(a);
+            // The row's size: that of its terms, 1 and iωg s, before they cancel (the larger
+            // component of each, which is within √2 of its modulus).
+            let mut largest = 1.0f64;
             for b in 0..r {
-                system[a * r + b] = scale * s(a.min(b), a.max(b));
-                size[a] = size[a].max(system[a * r + b].norm());
+                let e = scale * s(a.min(b), a.max(b));
+                largest = largest.max(e.re.abs().max(e.im.abs()));
+                system[a * r + b] = e;
             }
+            size[a] = largest;
             system[a * r + a] += 1.0;
         }
-        solve_small(&mut system, &mut rhs, &size, r).then_some(rhs)
+        solve_small(system, rhs, size, r)
     }
 
     /// Solves the modal equations at ω for modal forces `p` into `q`: the decoupled part, then
@@ -411,9 +422,11 @@ impl<'a> Harmonic<'a> {
             (0..n).map(|i| inv_z[i] * (v[(a, i)] * v[(b, i)])).sum()
         };
         let t = |a: usize| -> C64 { (0..n).map(|i| q[i] * v[(a, i)]).sum() };
-        let Some(y) = self.woodbury_core(omega, s, t) else {
+        let mut small = SmallSystem::new(self.g.len());
+        if !self.woodbury_core(omega, s, t, &mut small) {
             return false;
-        };
+        }
+        let y = &small.rhs;
         for i in 0..n {
             let vty: C64 = (0..self.g.len()).map(|a| y[a] * v[(a, i)]).sum();
             q[i] -= inv_z[i] * vty;
@@ -553,39 +566,50 @@ impl<'a> Harmonic<'a> {
         }
     }
 
-    /// The responses of the outputs `rows` (one row per output, over the DOFs) to the
-    /// excitation at every frequency of `frequencies_hz`.
+    /// The responses of the outputs `rows` (one row per output, over the DOFs; `None` for
+    /// every DOF) to the excitation at every frequency of `frequencies_hz`.
+    ///
+    /// The modal route works through the frequencies in blocks of [`BLOCK`], whose buffers
+    /// are allocated once and stay in cache. In a block the modal coordinates are stored
+    /// transposed, one column per mode over the block's frequencies (real parts above,
+    /// imaginary parts below), so that the loop over modes and frequencies runs along memory
+    /// and everything that is the same at every frequency — the Woodbury terms and the
+    /// outputs — is one real matrix product each.
     pub fn sweep(
         &self,
         excitation: &Excitation,
-        rows: &DMatrix<f64>,
+        rows: Option<&DMatrix<f64>>,
         frequencies_hz: &[f64],
         quantity: Quantity,
     ) -> Response {
-        let m = rows.nrows();
+        let n = self.modes.len();
+        let m = rows.map_or(n, |r| r.nrows());
         let nf = frequencies_hz.len();
-        let mut values = vec![vec![None; nf]; m];
-        let sparse_rows: Vec<Vec<(usize, f64)>> = (0..m)
-            .map(|o| {
-                rows.row(o)
-                    .iter()
-                    .enumerate()
-                    .filter(|(_, v)| **v != 0.0)
-                    .map(|(k, v)| (k, *v))
-                    .collect()
-            })
-            .collect();
+        let sparse_rows: Vec<Vec<(usize, f64)>> = match rows {
+            Some(rows) => (0..m)
+                .map(|o| {
+                    rows.row(o)
+                        .iter()
+                        .enumerate()
+                        .filter(|(_, v)| **v != 0.0)
+                        .map(|(k, v)| (k, *v))
+                        .collect()
+                })
+                .collect(),
+            None => (0..n).map(|k| vec![(k, 1.0)]).collect(),
+        };
         let omegas: Vec<f64> = frequencies_hz
             .iter()
             .map(|f| f * std::f64::consts::TAU)
             .collect();
+        let factor = |col: usize| quantity.factor(omegas[col]);
 
         if self.method == Method::Direct {
+            let mut values = vec![vec![None; nf]; m];
             for (col, &omega) in omegas.iter().enumerate() {
                 let solution = self.direct(omega, &excitation.at(omega));
-                let factor = quantity.factor(omega);
                 for (o, row) in sparse_rows.iter().enumerate() {
-                    values[o][col] = solution.output(row, self.modes).map(|y| y * factor);
+                    values[o][col] = solution.output(row, self.modes).map(|y| y * factor(col));
                 }
             }
             return Response {
@@ -596,96 +620,125 @@ impl<'a> Harmonic<'a> {
             };
         }
 
-        let n = self.modes.len();
         let r = self.g.len();
         let p0 = self.modal_force(&excitation.constant);
         let p2 = self.modal_force(&excitation.per_omega2);
         let s0 = self.modal_force_size(&excitation.constant.map(|c| c.norm()));
         let s2 = self.modal_force_size(&excitation.per_omega2.map(|c| c.norm()));
-        let mut size = vec![0.0; n];
-        // Modal coordinates of every frequency, then matrix products for everything that is
-        // the same at every frequency: the Woodbury terms and the outputs.
-        let mut q_re = DMatrix::zeros(n, nf);
-        let mut q_im = DMatrix::zeros(n, nf);
-        let (mut iz_re, mut iz_im) = if r > 0 {
-            (DMatrix::zeros(n, nf), DMatrix::zeros(n, nf))
-        } else {
-            (DMatrix::zeros(0, 0), DMatrix::zeros(0, 0))
+        // (C Φ)ᵀ, n × m.
+        let out_t = match rows {
+            Some(rows) => (rows * &self.modes.shapes).transpose(),
+            None => self.modes.shapes.transpose(),
         };
-        let mut p = vec![C64::new(0.0, 0.0); n];
-        let mut q = vec![C64::new(0.0, 0.0); n];
-        let mut inv_z = vec![C64::new(0.0, 0.0); n];
-        let mut resonant: Vec<(usize, Vec<usize>)> = Vec::new();
-        let mut direct_columns: Vec<usize> = Vec::new();
-        for (col, &omega) in omegas.iter().enumerate() {
-            let w2 = omega * omega;
+        let block = BLOCK.min(nf.max(1));
+        let mut buffers = Block::new(block, n, m, r);
+        let products_t = DMatrix::from_fn(n, r * (r + 1) / 2, |i, k| {
+            let (a, b) = pair(r, k);
+            self.v[(a, i)] * self.v[(b, i)]
+        });
+        let v_t = self.v.transpose();
+        let mut values: Vec<Vec<Option<C64>>> = (0..m).map(|_| Vec::with_capacity(nf)).collect();
+        // Frequencies solved directly, and (frequency, mode) of the excited modes on their pole.
+        let mut direct = vec![false; nf];
+        let mut on_pole: Vec<(usize, usize)> = Vec::new();
+        for start in (0..nf).step_by(block) {
+            let cols = start..(start + block).min(nf);
+            let b = &mut buffers;
             for i in 0..n {
-                p[i] = p0[i] + p2[i] * w2;
-                size[i] = s0[i] + s2[i] * w2;
-            }
-            let mut on_pole = Vec::new();
-            if !self.decoupled(omega, &p, &size, &mut q, &mut inv_z, &mut on_pole) {
-                direct_columns.push(col);
-                continue;
-            }
-            if !on_pole.is_empty() {
-                resonant.push((col, on_pole));
-            }
-            let column = col * n..(col + 1) * n;
-            for ((re, im), v) in q_re.as_mut_slice()[column.clone()]
-                .iter_mut()
-                .zip(&mut q_im.as_mut_slice()[column.clone()])
-                .zip(&q)
-            {
-                (*re, *im) = (v.re, v.im);
-            }
-            if r > 0 {
-                let (zr, zi) = (
-                    &mut iz_re.as_mut_slice()[column.clone()],
-                    &mut iz_im.as_mut_slice()[column],
-                );
-                for i in 0..n {
-                    if self.coupled[i] {
-                        (zr[i], zi[i]) = (inv_z[i].re, inv_z[i].im);
+                let wi2 = self.modes.omega[i] * self.modes.omega[i];
+                let c = self.c_prop[i];
+                let coupled = r > 0 && self.coupled[i];
+                let (q_re, q_im) =
+                    b.qt.as_mut_slice()[i * 2 * block..(i + 1) * 2 * block].split_at_mut(block);
+                let mut iz = coupled.then(|| {
+                    b.izt.as_mut_slice()[i * 2 * block..(i + 1) * 2 * block].split_at_mut(block)
+                });
+                let w = &omegas[cols.clone()];
+                let (p0, p2) = (p0[i], p2[i]);
+                // The common case first, in straight loops the compiler vectorises: every
+                // frequency far from the mode's pole (|z| ≥ |Re z| > the tolerances) and |z|²
+                // in range. Where one is not, the mode's block is redone with the tests.
+                let fast = match iz.as_mut() {
+                    Some((iz_re, iz_im)) => {
+                        let fast = reciprocals(w, wi2, c, iz_re, iz_im);
+                        for k in 0..w.len() {
+                            let p = p0 + p2 * (w[k] * w[k]);
+                            let q = p * C64::new(iz_re[k], iz_im[k]);
+                            (q_re[k], q_im[k]) = (q.re, q.im);
+                        }
+                        fast
+                    }
+                    None => {
+                        let fast = reciprocals(w, wi2, c, q_re, q_im);
+                        for k in 0..w.len() {
+                            let p = p0 + p2 * (w[k] * w[k]);
+                            let q = p * C64::new(q_re[k], q_im[k]);
+                            (q_re[k], q_im[k]) = (q.re, q.im);
+                        }
+                        fast
+                    }
+                };
+                if fast {
+                    continue;
+                }
+                for (k, col) in cols.clone().enumerate() {
+                    let w = omegas[col];
+                    let w2 = w * w;
+                    let z = C64::new(wi2 - w2, w * c);
+                    let scale = wi2.max(w2);
+                    let p = p0 + p2 * w2;
+                    // The Woodbury correction would divide by this mode's z: solve directly.
+                    if coupled && w != 0.0 && within(z, WOODBURY_TOLERANCE * scale) {
+                        direct[col] = true;
+                    }
+                    let (q, inv) = if within(z, POLE_TOLERANCE * scale) {
+                        // The mode's term is dropped, and reported if excited.
+                        if excites(p, s0[i] + s2[i] * w2) {
+                            on_pole.push((col, i));
+                        }
+                        (C64::new(0.0, 0.0), C64::new(0.0, 0.0))
+                    } else {
+                        let inv = reciprocal(z);
+                        (p * inv, inv)
+                    };
+                    (q_re[k], q_im[k]) = (q.re, q.im);
+                    if let Some((iz_re, iz_im)) = iz.as_mut() {
+                        (iz_re[k], iz_im[k]) = (inv.re, inv.im);
                     }
                 }
             }
-        }
-        if r > 0 {
-            let singular = self.woodbury_sweep(
-                &omegas,
-                &direct_columns,
-                &mut q_re,
-                &mut q_im,
-                &iz_re,
-                &iz_im,
-            );
-            direct_columns.extend(singular);
-        }
-        let out_phi = rows * &self.modes.shapes;
-        let y_re = &out_phi * &q_re;
-        let y_im = &out_phi * &q_im;
-        for (col, &omega) in omegas.iter().enumerate() {
-            let factor = quantity.factor(omega);
-            for o in 0..m {
-                values[o][col] = Some(C64::new(y_re[(o, col)], y_im[(o, col)]) * factor);
+            if r > 0 {
+                self.woodbury_block(b, &omegas, cols.clone(), &mut direct, &products_t, &v_t);
+            }
+            // Yᵀ = Qᵀ (C Φ)ᵀ: one column per output over the block's frequencies.
+            b.yt.gemm(1.0, &b.qt, &out_t, 0.0);
+            let ys = b.yt.as_slice();
+            for (o, out) in values.iter_mut().enumerate() {
+                let (re, im) = ys[o * 2 * block..(o + 1) * 2 * block].split_at(block);
+                if quantity == Quantity::Displacement {
+                    out.extend((0..cols.len()).map(|k| Some(C64::new(re[k], im[k]))));
+                } else {
+                    out.extend(
+                        cols.clone()
+                            .enumerate()
+                            .map(|(k, col)| Some(C64::new(re[k], im[k]) * factor(col))),
+                    );
+                }
             }
         }
-        for (col, modes_on_pole) in resonant {
+        for (col, i) in on_pole {
+            let shape = self.modes.shapes.column(i);
             for (o, row) in sparse_rows.iter().enumerate() {
-                if modes_on_pole.iter().any(|&i| {
-                    participates(row.iter().copied(), self.modes.shapes.column(i).as_slice())
-                }) {
+                if participates(row.iter().copied(), shape.as_slice()) {
                     values[o][col] = None;
                 }
             }
         }
-        for col in direct_columns {
+        for col in (0..nf).filter(|&c| direct[c]) {
             let omega = omegas[col];
             let solution = self.direct(omega, &excitation.at(omega));
-            let factor = quantity.factor(omega);
             for (o, row) in sparse_rows.iter().enumerate() {
-                values[o][col] = solution.output(row, self.modes).map(|y| y * factor);
+                values[o][col] = solution.output(row, self.modes).map(|y| y * factor(col));
             }
         }
         Response {
@@ -696,76 +749,164 @@ impl<'a> Harmonic<'a> {
         }
     }
 
-    /// The Woodbury correction for every frequency at once: with `U = D⁻¹P` (in `q`) and
-    /// `Z = D⁻¹` (in `iz`, coupled modes only), `S_ab = Σ_i V_ai V_bi Z_i` and `T = V U` are
-    /// matrix products over all frequencies; only the r × r solves remain per frequency; then
-    /// `Q = U − Z ∘ (Vᵀ Y)`.
-    fn woodbury_sweep(
+    /// The Woodbury correction for one block of frequencies `cols`, on the transposed layout
+    /// of [`Harmonic::sweep`]: with `U = D⁻¹P` (in `qt`) and `Z = D⁻¹` (in `izt`, coupled
+    /// modes only), `S_ab = Σ_i V_ai V_bi Z_i` (`products_t` holds `V_ai V_bi` for a ≤ b) and
+    /// `T = V U` are matrix products over the block; only the r × r solves remain per
+    /// frequency; then `Q = U − Z ∘ (Vᵀ Y)`. A frequency whose small system is singular is
+    /// marked in `direct`, to be solved directly.
+    fn woodbury_block(
         &self,
+        b: &mut Block,
         omegas: &[f64],
-        direct_columns: &[usize],
-        q_re: &mut DMatrix<f64>,
-        q_im: &mut DMatrix<f64>,
-        iz_re: &DMatrix<f64>,
-        iz_im: &DMatrix<f64>,
-    ) -> Vec<usize> {
-        let (n, r, nf) = (self.modes.len(), self.g.len(), omegas.len());
-        let pairs: Vec<(usize, usize)> = (0..r).flat_map(|a| (a..r).map(move |b| (a, b))).collect();
-        let products = DMatrix::from_fn(pairs.len(), n, |k, i| {
-            self.v[(pairs[k].0, i)] * self.v[(pairs[k].1, i)]
-        });
-        let (s_re, s_im) = (&products * iz_re, &products * iz_im);
-        let (t_re, t_im) = (&self.v * &*q_re, &self.v * &*q_im);
-        let pair_index = |a: usize, b: usize| a * r - a * (a + 1) / 2 + b;
-        let np = pairs.len();
-        let mut y_re = DMatrix::zeros(r, nf);
-        let mut y_im = DMatrix::zeros(r, nf);
-        let mut singular = Vec::new();
-        // Flat column-major slices: these loops run for every frequency.
-        let (sr, si, tr, ti) = (
-            s_re.as_slice(),
-            s_im.as_slice(),
-            t_re.as_slice(),
-            t_im.as_slice(),
-        );
-        for (col, &omega) in omegas.iter().enumerate() {
-            if omega == 0.0 || direct_columns.contains(&col) {
+        cols: std::ops::Range<usize>,
+        direct: &mut [bool],
+        products_t: &DMatrix<f64>,
+        v_t: &DMatrix<f64>,
+    ) {
+        let (n, r, block) = (self.modes.len(), self.g.len(), b.block);
+        b.st.gemm(1.0, &b.izt, products_t, 0.0);
+        b.tt.gemm(1.0, &b.qt, v_t, 0.0);
+        b.ywt.fill(0.0);
+        let (ss, ts) = (b.st.as_slice(), b.tt.as_slice());
+        for (k, col) in cols.clone().enumerate() {
+            let omega = omegas[col];
+            if omega == 0.0 || direct[col] {
                 continue;
             }
-            let s = |a: usize, b: usize| {
-                let k = col * np + pair_index(a, b);
-                C64::new(sr[k], si[k])
+            let s = |a: usize, c: usize| {
+                let at = pair_index(r, a, c) * 2 * block + k;
+                C64::new(ss[at], ss[at + block])
             };
-            let t = |a: usize| C64::new(tr[col * r + a], ti[col * r + a]);
-            match self.woodbury_core(omega, s, t) {
-                Some(y) => {
-                    for (a, v) in y.iter().enumerate() {
-                        y_re[(a, col)] = v.re;
-                        y_im[(a, col)] = v.im;
-                    }
+            let t = |a: usize| C64::new(ts[a * 2 * block + k], ts[a * 2 * block + block + k]);
+            if self.woodbury_core(omega, s, t, &mut b.small) {
+                for (a, y) in b.small.rhs.iter().enumerate() {
+                    b.ywt[(k, a)] = y.re;
+                    b.ywt[(block + k, a)] = y.im;
                 }
+            } else {
                 // A singular capacitance matrix: that frequency is solved directly.
-                None => singular.push(col),
+                direct[col] = true;
             }
         }
-        let vt = self.v.transpose();
-        let (w_re, w_im) = (&vt * &y_re, &vt * &y_im);
-        let (zr, zi, wr, wi) = (
-            iz_re.as_slice(),
-            iz_im.as_slice(),
-            w_re.as_slice(),
-            w_im.as_slice(),
-        );
-        let (qr, qi) = (q_re.as_mut_slice(), q_im.as_mut_slice());
-        for k in 0..n * nf {
-            if zr[k] == 0.0 && zi[k] == 0.0 {
-                continue;
+        b.wt.gemm(1.0, &b.ywt, &self.v, 0.0);
+        let (z, w) = (b.izt.as_slice(), b.wt.as_slice());
+        let q = b.qt.as_mut_slice();
+        for i in (0..n).filter(|&i| self.coupled[i]) {
+            let base = i * 2 * block;
+            for k in 0..cols.len() {
+                let (zr, zi) = (z[base + k], z[base + block + k]);
+                let (wr, wi) = (w[base + k], w[base + block + k]);
+                q[base + k] -= zr * wr - zi * wi;
+                q[base + block + k] -= zr * wi + zi * wr;
             }
-            let c = C64::new(zr[k], zi[k]) * C64::new(wr[k], wi[k]);
-            qr[k] -= c.re;
-            qi[k] -= c.im;
         }
-        singular
+    }
+}
+
+/// Frequencies per block of the modal sweep ([`Harmonic::sweep`]).
+const BLOCK: usize = 64;
+
+/// The buffers of one block of the modal sweep, `block` frequencies, each matrix with the
+/// real parts in its first `block` rows and the imaginary parts in the next.
+struct Block {
+    block: usize,
+    /// `Qᵀ` (2·block × n) and, for the dashpot-coupled modes, `(D⁻¹)ᵀ` (0 for the others).
+    qt: DMatrix<f64>,
+    izt: DMatrix<f64>,
+    /// The outputs, 2·block × m.
+    yt: DMatrix<f64>,
+    /// The Woodbury terms: `Sᵀ` (pairs a ≤ b), `Tᵀ`, `Yᵀ` (2·block × r) and `Wᵀ`.
+    st: DMatrix<f64>,
+    tt: DMatrix<f64>,
+    ywt: DMatrix<f64>,
+    wt: DMatrix<f64>,
+    small: SmallSystem,
+}
+
+impl Block {
+    fn new(block: usize, n: usize, m: usize, r: usize) -> Block {
+        let d = if r > 0 { 2 * block } else { 0 };
+        Block {
+            block,
+            qt: DMatrix::zeros(2 * block, n),
+            izt: DMatrix::zeros(d, n),
+            yt: DMatrix::zeros(2 * block, m),
+            st: DMatrix::zeros(d, r * (r + 1) / 2),
+            tt: DMatrix::zeros(d, r),
+            ywt: DMatrix::zeros(d, r),
+            wt: DMatrix::zeros(d, n),
+            small: SmallSystem::new(r),
+        }
+    }
+}
+
+/// The r × r capacitance system of the Woodbury correction and its right-hand side (the
+/// solution, after a solve), reused from one frequency to the next.
+struct SmallSystem {
+    system: Vec<C64>,
+    rhs: Vec<C64>,
+    size: Vec<f64>,
+}
+
+impl SmallSystem {
+    fn new(r: usize) -> SmallSystem {
+        SmallSystem {
+            system: vec![C64::new(0.0, 0.0); r * r],
+            rhs: vec![C64::new(0.0, 0.0); r],
+            size: vec![1.0; r],
+        }
+    }
+}
+
+/// The index of the pair (a, b), a ≤ b, among the r (r + 1) / 2 pairs in row order.
+fn pair_index(r: usize, a: usize, b: usize) -> usize {
+    a * r - a * (a + 1) / 2 + b
+}
+
+/// The pair (a, b) of index k (see [`pair_index`]).
+fn pair(r: usize, k: usize) -> (usize, usize) {
+    let mut a = 0;
+    let mut first = 0;
+    while first + (r - a) <= k {
+        first += r - a;
+        a += 1;
+    }
+    (a, a + k - first)
+}
+
+/// `1/z` for `z = ω_i² − ω² + iωc` at each ω of `w`, into `re` and `im`, in a loop without
+/// branches. Returns whether every z was far from its pole — `|Re z|` above
+/// [`WOODBURY_TOLERANCE`] (> [`POLE_TOLERANCE`]) of `max(ω_i², ω²)` — and of a size whose
+/// square neither overflows nor underflows, so that the plain formula is exact to rounding;
+/// where not, the caller redoes the values with [`reciprocal`] and the pole tests.
+fn reciprocals(w: &[f64], wi2: f64, c: f64, re: &mut [f64], im: &mut [f64]) -> bool {
+    let mut fast = true;
+    for ((&w, zr), zi) in w.iter().zip(re.iter_mut()).zip(im.iter_mut()) {
+        let w2 = w * w;
+        let (a, b) = (wi2 - w2, w * c);
+        let size = a.abs();
+        fast &= (size > WOODBURY_TOLERANCE * wi2.max(w2))
+            & (size > 1e-150)
+            & (size < 1e150)
+            & (b.abs() < 1e150);
+        let inv = 1.0 / (a * a + b * b);
+        (*zr, *zi) = (a * inv, -b * inv);
+    }
+    fast
+}
+
+/// `|z| ≤ bound`, as `z.norm() <= bound` decides it, without the square root where the larger
+/// component already decides (`max ≤ |z| ≤ |re| + |im|`).
+fn within(z: C64, bound: f64) -> bool {
+    let (a, b) = (z.re.abs(), z.im.abs());
+    let (big, small) = if a >= b { (a, b) } else { (b, a) };
+    if big > bound {
+        false
+    } else if big + small <= bound {
+        true
+    } else {
+        z.norm() <= bound
     }
 }
 
@@ -786,16 +927,17 @@ fn solve_small(m: &mut [C64], b: &mut [C64], row_size: &[f64], r: usize) -> bool
         m[i * r..(i + 1) * r].iter_mut().for_each(|c| *c *= inv);
         b[i] *= inv;
     }
-    let largest = 1.0;
+    // Pivots are compared by squared modulus (the rows are scaled to at most about 1, so the
+    // squares neither overflow nor, above the singularity threshold, underflow).
     for k in 0..r {
-        let (mut p, mut best) = (k, m[k * r + k].norm());
+        let (mut p, mut best) = (k, m[k * r + k].norm_sqr());
         for i in k + 1..r {
-            let v = m[i * r + k].norm();
+            let v = m[i * r + k].norm_sqr();
             if v > best {
                 (p, best) = (i, v);
             }
         }
-        if best <= 1e-14 * largest || best == 0.0 {
+        if best <= 1e-28 || best == 0.0 {
             return false;
         }
         if p != k {
@@ -866,7 +1008,7 @@ mod tests {
         assert_eq!(h.solve(omega, &f).x, direct.x);
         let rows = DMatrix::identity(1, 1);
         let hz = omega / std::f64::consts::TAU;
-        let swept = h.sweep(&ex, &rows, &[hz, 0.5 * hz], Quantity::Displacement);
+        let swept = h.sweep(&ex, Some(&rows), &[hz, 0.5 * hz], Quantity::Displacement);
         assert_eq!(swept.values[0][0], Some(direct.x[0]));
         // The other frequency stays on the modal route and solves the (altered) system.
         let w = 0.5 * omega;

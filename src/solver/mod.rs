@@ -102,14 +102,6 @@ impl Analysis {
     ) -> Response {
         let excitation = self.assembly.harmonic_forces(model);
         let solver = Harmonic::new(&self.assembly, &self.modes, method);
-        let identity;
-        let rows = match rows {
-            Some(r) => r,
-            None => {
-                identity = nalgebra::DMatrix::identity(self.assembly.len(), self.assembly.len());
-                &identity
-            }
-        };
         solver.sweep(&excitation, rows, frequencies_hz, quantity)
     }
 }

@@ -266,11 +266,9 @@ fn natural_modes(asm: &Assembly) -> Result<(Vec<f64>, DMatrix<f64>, usize), Solv
             h[(j, i)] = v;
         }
     }
-    let eigen = SymmetricEigen::try_new(h, f64::EPSILON, 100 * n.max(10)).ok_or(
-        SolveError::NoConvergence {
-            what: "the natural frequencies",
-        },
-    )?;
+    let eigen = symmetric_eigen(h).ok_or(SolveError::NoConvergence {
+        what: "the natural frequencies",
+    })?;
     let mut order: Vec<usize> = (0..n).collect();
     order.sort_by(|&a, &b| eigen.eigenvalues[a].total_cmp(&eigen.eigenvalues[b]));
     let lambda_max = eigen.eigenvalues.iter().fold(0.0f64, |m, &l| m.max(l));
@@ -326,6 +324,30 @@ fn natural_modes(asm: &Assembly) -> Result<(Vec<f64>, DMatrix<f64>, usize), Solv
         return Ok((lambda, shapes, r));
     }
     graded_modes(asm, null)
+}
+
+/// The eigenvalues and orthonormal eigenvectors (columns) of the symmetric `h`, or `None` if
+/// the iteration does not converge. Natively by faer (blocked Householder tridiagonalisation
+/// and divide and conquer: two to three times nalgebra's speed for a few hundred DOFs); in
+/// the page by nalgebra's tridiagonal QR, which the page already contains (faer would add to
+/// its size, for models whose analysis a worker runs anyway).
+#[cfg(not(target_arch = "wasm32"))]
+fn symmetric_eigen(h: DMatrix<f64>) -> Option<SymmetricEigen<f64, nalgebra::Dyn>> {
+    let n = h.nrows();
+    let evd = faer::MatRef::from_column_major_slice(h.as_slice(), n, n)
+        .self_adjoint_eigen(faer::Side::Lower)
+        .ok()?;
+    let (values, vectors) = (evd.S().column_vector(), evd.U());
+    Some(SymmetricEigen {
+        eigenvalues: DVector::from_fn(n, |i, _| values[i]),
+        eigenvectors: DMatrix::from_fn(n, n, |i, j| vectors[(i, j)]),
+    })
+}
+
+#[cfg(target_arch = "wasm32")]
+fn symmetric_eigen(h: DMatrix<f64>) -> Option<SymmetricEigen<f64, nalgebra::Dyn>> {
+    let n = h.nrows();
+    SymmetricEigen::try_new(h, f64::EPSILON, 100 * n.max(10))
 }
 
 /// An M-orthonormal basis of the rigid-body motions `null` (columns): Gram–Schmidt in the M
