@@ -155,6 +155,13 @@ pub fn matrix_eigenvalues(
     a: DMatrix<f64>,
     budget: Budget,
 ) -> Result<Vec<Complex<f64>>, SolveError> {
+    #[cfg(not(target_arch = "wasm32"))]
+    if budget == Budget::DEFAULT
+        && a.nrows() >= FAER_FROM
+        && let Some(values) = faer_eigenvalues(&a)
+    {
+        return Ok(values);
+    }
     if let Some(values) = super::hqr::eigenvalues_within(a.clone(), budget.hqr_iterations) {
         return Ok(values);
     }
@@ -174,6 +181,25 @@ pub fn matrix_eigenvalues(
             what: "the damped modes",
         })?;
     Ok(schur.complex_eigenvalues().iter().copied().collect())
+}
+
+/// From this size of state matrix on, natively, faer's eigenvalues (blocked Hessenberg
+/// reduction, multishift QR with aggressive early deflation) come first: 1.8 times the speed
+/// of [`super::hqr`] on the 100-body chain's (600 × 600), but no faster on the 30-body
+/// chain's (180 × 180).
+#[cfg(not(target_arch = "wasm32"))]
+const FAER_FROM: usize = 300;
+
+#[cfg(not(target_arch = "wasm32"))]
+fn faer_eigenvalues(a: &DMatrix<f64>) -> Option<Vec<Complex<f64>>> {
+    if a.iter().any(|v| !v.is_finite()) {
+        return None;
+    }
+    let n = a.nrows();
+    let values = faer::MatRef::from_column_major_slice(a.as_slice(), n, n)
+        .eigenvalues()
+        .ok()?;
+    Some(values.iter().map(|c| Complex::new(c.re, c.im)).collect())
 }
 
 /// One oscillating pair of state-space eigenvalues `λ, λ̄`.
@@ -327,4 +353,51 @@ pub fn damped_poles(asm: &Assembly, modes: &Modes) -> Result<DampedPoles, SolveE
 /// Damping ratio and damped frequency of each undamped mode.
 pub fn mode_damping(asm: &Assembly, modes: &Modes) -> Result<Vec<ModeDamping>, SolveError> {
     Ok(damped_poles(asm, modes)?.mode_damping(modes))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::Model;
+
+    /// faer's eigenvalues (used natively for large state matrices) are the same set as
+    /// [`super::super::hqr`]'s, on a chain's state matrix with dashpots.
+    #[cfg(not(target_arch = "wasm32"))]
+    #[test]
+    fn faer_and_hqr_give_the_same_damped_poles() {
+        let model = Model::check(&crate::catalog::generated_chain(12, true)).unwrap();
+        let asm = Assembly::new(&model);
+        let modes = Modes::undamped(&asm).unwrap();
+        let keep: Vec<usize> = (0..modes.len()).collect();
+        // The state matrix of `state_eigenvalues` (every mode kept, none rigid).
+        let dashpots = DashpotModes::new(&asm, &modes);
+        let n = keep.len();
+        let mut a = DMatrix::zeros(2 * n, 2 * n);
+        for i in 0..n {
+            a[(i, n + i)] = modes.omega[i];
+            a[(n + i, i)] = -modes.omega[i];
+            for j in 0..n {
+                let c: f64 = (0..dashpots.g.len())
+                    .map(|r| dashpots.g[r] * dashpots.v[(r, i)] * dashpots.v[(r, j)])
+                    .sum();
+                a[(n + i, n + j)] = -c
+                    - if i == j {
+                        asm.alpha + asm.beta * modes.omega[i].powi(2)
+                    } else {
+                        0.0
+                    };
+            }
+        }
+        let mut by_faer = faer_eigenvalues(&a).unwrap();
+        let mut by_hqr = crate::solver::hqr::eigenvalues(a).unwrap();
+        let key =
+            |a: &Complex<f64>, b: &Complex<f64>| a.im.total_cmp(&b.im).then(a.re.total_cmp(&b.re));
+        by_faer.sort_by(key);
+        by_hqr.sort_by(key);
+        let top = by_hqr.iter().fold(0.0f64, |m, l| m.max(l.norm()));
+        assert_eq!(by_faer.len(), 72);
+        for (f, h) in by_faer.iter().zip(&by_hqr) {
+            assert!((f - h).norm() <= 1e-10 * top, "{f} vs {h}");
+        }
+    }
 }
