@@ -80,19 +80,21 @@ def state_space_modal(m):
     return v[:n] @ q
 
 
-def median_ms(f, min_repeats=7, min_seconds=1.0):
-    """Median wall time (ms) of repeated calls, and the median on-CPU time (a check on how much
-    a loaded machine inflated the wall time)."""
-    f()  # warm-up
+def median_ms(f, samples=25, sample_seconds=0.04):
+    """Timed as criterion times DamperLab: samples of as many calls as fill about
+    `sample_seconds` (at least one), the median over samples of the mean time per call (ms);
+    with the median on-CPU time per call, which tells how much a loaded machine inflated the
+    wall time."""
+    t = time.perf_counter()
+    f()  # warm-up, and the size of a sample
+    calls = max(1, int(sample_seconds / max(time.perf_counter() - t, 1e-9)))
     wall, cpu = [], []
-    start = time.perf_counter()
-    while len(wall) < min_repeats or time.perf_counter() - start < min_seconds:
+    for _ in range(samples):
         t, c = time.perf_counter(), time.thread_time()
-        f()
-        wall.append((time.perf_counter() - t) * 1e3)
-        cpu.append((time.thread_time() - c) * 1e3)
-        if len(wall) >= 200:
-            break
+        for _ in range(calls):
+            f()
+        wall.append((time.perf_counter() - t) * 1e3 / calls)
+        cpu.append((time.thread_time() - c) * 1e3 / calls)
     return statistics.median(wall), statistics.median(cpu)
 
 
