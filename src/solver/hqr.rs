@@ -1,4 +1,4 @@
-//! Eigenvalues of a real square matrix: Hessenberg reduction (nalgebra), then the implicit
+//! Eigenvalues of a real square matrix: Householder reduction to Hessenberg form, then the implicit
 //! double-shift QR iteration of Francis on the active window only (the algorithm of EISPACK's
 //! `hqr`), with exceptional shifts after 10 and 20 iterations without deflation. The iteration
 //! works on a flat column-major slice, so it stays fast in the page's size-optimised build,
@@ -11,7 +11,7 @@
 //! for the damped modes, where only the eigenvalues are needed; nalgebra's `Schur` remains
 //! the fallback, and the tests hold the two to each other.
 
-use nalgebra::{Complex, DMatrix, Hessenberg};
+use nalgebra::{Complex, DMatrix};
 
 /// Iterations allowed per eigenvalue before giving up (exceptional shifts at 10, 20, 30…).
 pub const MAX_ITERATIONS: usize = 60;
@@ -31,8 +31,64 @@ pub fn eigenvalues_within(a: DMatrix<f64>, max_iterations: usize) -> Option<Vec<
     if a.iter().any(|v| !v.is_finite()) {
         return None;
     }
-    let mut h = Hessenberg::new(a).unpack_h();
+    let mut h = a;
+    reduce_to_hessenberg(h.as_mut_slice(), n);
     hessenberg_eigenvalues(&mut h, max_iterations)
+}
+
+/// Reduces the column-major n × n `h` to upper Hessenberg form by Householder similarity
+/// transformations (the reflections are not kept: only the eigenvalues are wanted). Every
+/// update runs down columns, along memory: the left one as a dot product and an axpy per
+/// column, the right one as `w = H v` summed column by column, then a rank-one axpy per column.
+/// Entries below the subdiagonal are set to zero.
+fn reduce_to_hessenberg(h: &mut [f64], n: usize) {
+    let mut v = vec![0.0; n];
+    let mut w = vec![0.0; n];
+    for k in 0..n.saturating_sub(2) {
+        // The reflection I − β u uᵀ mapping h[k+1.., k] onto a multiple of e_{k+1}.
+        let col = &h[k * n + k + 1..(k + 1) * n];
+        let scale = col.iter().fold(0.0f64, |a, x| a.max(x.abs()));
+        if scale == 0.0 {
+            continue;
+        }
+        let u = &mut v[k + 1..];
+        for (ui, x) in u.iter_mut().zip(col) {
+            *ui = x / scale;
+        }
+        let norm = u.iter().map(|x| x * x).sum::<f64>().sqrt();
+        let alpha = if u[0] > 0.0 { -norm } else { norm };
+        u[0] -= alpha;
+        let uu: f64 = u.iter().map(|x| x * x).sum();
+        if uu == 0.0 {
+            continue;
+        }
+        let beta = 2.0 / uu;
+        // Column k becomes alpha · scale · e_{k+1}.
+        h[k * n + k + 1] = alpha * scale;
+        h[k * n + k + 2..(k + 1) * n].fill(0.0);
+        // From the left, on columns k+1..n: h[k+1.., j] −= β (u · h[k+1.., j]) u.
+        for j in k + 1..n {
+            let c = &mut h[j * n + k + 1..(j + 1) * n];
+            let d: f64 = c.iter().zip(u.iter()).map(|(a, b)| a * b).sum();
+            let f = beta * d;
+            for (a, b) in c.iter_mut().zip(u.iter()) {
+                *a -= f * b;
+            }
+        }
+        // From the right, on every row: H[:, k+1..] −= β (H[:, k+1..] u) uᵀ.
+        w.fill(0.0);
+        for (j, &uj) in (k + 1..n).zip(u.iter()) {
+            for (wi, a) in w.iter_mut().zip(&h[j * n..(j + 1) * n]) {
+                *wi += uj * a;
+            }
+        }
+        for (j, &uj) in (k + 1..n).zip(u.iter()) {
+            let f = beta * uj;
+            for (a, wi) in h[j * n..(j + 1) * n].iter_mut().zip(w.iter()) {
+                *a -= f * wi;
+            }
+        }
+    }
 }
 
 /// Eigenvalues of an upper Hessenberg matrix, destroying it.

@@ -225,26 +225,27 @@ impl Modes {
 /// `Σ_links Σ_r g_r (a_r · φ_i)²` for every mode i: the diagonal of `Φᵀ AᵀGA Φ`, summed link by
 /// link so that a stiff link does not swamp the others' share in rounding.
 fn link_energies(links: &[LinkRows], shapes: &DMatrix<f64>) -> Vec<f64> {
-    let n = shapes.ncols();
-    let mut energy = vec![0.0; n];
-    for link in links {
-        for r in 0..3 {
-            let g = link.values[r];
-            if g == 0.0 {
-                continue;
+    // Mode by mode, so that each shape is read down its column.
+    (0..shapes.ncols())
+        .map(|i| {
+            let phi = shapes.column(i);
+            let mut e = 0.0;
+            for link in links {
+                for r in 0..3 {
+                    let g = link.values[r];
+                    if g == 0.0 {
+                        continue;
+                    }
+                    let mut d = 0.0;
+                    for (&k, a) in link.dofs.iter().zip(&link.rows[r]) {
+                        d += a * phi[k];
+                    }
+                    e += g * d * d;
+                }
             }
-            for (i, e) in energy.iter_mut().enumerate() {
-                let d: f64 = link
-                    .dofs
-                    .iter()
-                    .zip(&link.rows[r])
-                    .map(|(&k, a)| a * shapes[(k, i)])
-                    .sum();
-                *e += g * d * d;
-            }
-        }
-    }
-    energy
+            e
+        })
+        .collect()
 }
 
 /// The eigenvalues ω² (ascending, the rigid-body ones first and set to 0), the mass-normalised

@@ -80,30 +80,38 @@ pub struct DashpotModes {
 impl DashpotModes {
     pub fn new(asm: &Assembly, modes: &Modes) -> DashpotModes {
         let n = modes.len();
-        let mut rows: Vec<f64> = Vec::new();
-        let mut g = Vec::new();
+        let rows: Vec<(&[usize], &[f64])> = asm
+            .dashpot_rows
+            .iter()
+            .flat_map(|link| {
+                (0..3)
+                    .filter(|&r| link.values[r] > 0.0)
+                    .map(move |r| (link.dofs.as_slice(), &link.rows[r][..]))
+            })
+            .collect();
+        let g: Vec<f64> = asm
+            .dashpot_rows
+            .iter()
+            .flat_map(|link| link.values.iter().copied().filter(|&c| c > 0.0))
+            .collect();
+        let mut v = DMatrix::zeros(g.len(), n);
         let mut coupled = vec![false; n];
-        for link in &asm.dashpot_rows {
-            for r in 0..3 {
-                if link.values[r] <= 0.0 {
-                    continue;
+        // Mode by mode, so that each shape is read down its column.
+        for (i, coupled) in coupled.iter_mut().enumerate() {
+            let phi = modes.shapes.column(i);
+            for (row, (dofs, a)) in rows.iter().enumerate() {
+                let (mut sum, mut size) = (0.0, 0.0);
+                for (&k, a) in dofs.iter().zip(a.iter()) {
+                    let t = a * phi[k];
+                    sum += t;
+                    size += t.abs();
                 }
-                for (i, coupled) in coupled.iter_mut().enumerate() {
-                    let (mut sum, mut size) = (0.0, 0.0);
-                    for (&k, a) in link.dofs.iter().zip(&link.rows[r]) {
-                        let t = a * modes.shapes[(k, i)];
-                        sum += t;
-                        size += t.abs();
-                    }
-                    if sum.abs() > NEGLIGIBLE * size {
-                        *coupled = true;
-                    }
-                    rows.push(sum);
+                if sum.abs() > NEGLIGIBLE * size {
+                    *coupled = true;
                 }
-                g.push(link.values[r]);
+                v[(row, i)] = sum;
             }
         }
-        let v = DMatrix::from_row_slice(g.len(), n, &rows);
         DashpotModes { v, g, coupled }
     }
 }
