@@ -44,7 +44,7 @@ fn format_and_version() {
     );
     rejects(
         &edited(r#""version": 1"#, r#""version": 2"#),
-        "unknown version 2; this DamperLab reads version 1",
+        "this model was made with a newer DamperLab (format version 2; this one reads versions up to 1)",
     );
     rejects(
         &edited(r#""version": 1"#, r#""version": "1""#),
@@ -221,7 +221,7 @@ fn bad_values() {
     );
     rejects(
         &edited(r#""mass": 10.0"#, r#""mass": 1e400"#),
-        "not valid JSON: number out of range",
+        "bodies[0] (\"block\"): mass is out of range: 1e+400 is beyond the largest number",
     );
     rejects(
         &edited(r#""position": [0.0, 0.0]"#, r#""position": [1e9, 0.0]"#),

@@ -383,6 +383,9 @@ fn scene_of(
         size: [800.0, 500.0],
         grid: false,
         handles: false,
+        text_px: 12.8,
+
+        spring_weights: None,
     };
     (scene::build(&input), view)
 }
@@ -597,4 +600,153 @@ fn motion_of_another_model_moves_nothing_and_does_not_panic() {
     );
     let still = displacements(&model, dofs, &[], 0.0, 1.0);
     assert!(still.iter().all(|q| *q == [0.0; 3]));
+}
+
+/// Every built-in model, fitted into a projector's model view and a phone's, at the page's
+/// text size and with large text: no label overprints another label or a load or output
+/// marker, and everything drawn (labels included, and the animation's excursion) is inside the
+/// view.
+#[wasm_bindgen_test(unsupported = test)]
+fn labels_never_overprint_and_the_fit_shows_everything() {
+    use damperlab::draw::scene::labels::{Rect, font_px, text_box};
+    let overlap = |a: &Rect, b: &Rect| a[0] < b[2] && b[0] < a[2] && a[1] < b[3] && b[1] < a[3];
+    for entry in damperlab::catalog::MODELS {
+        let (file, model) = damperlab::catalog::load(entry.slug).unwrap();
+        let probes = chart_probes(&model);
+        for (size, text_px) in [([390.0, 400.0], 12.8), ([350.0, 300.0], 20.0), ([800.0, 500.0], 12.8)] {
+            let placeholder = ViewTransform { scale: 1.0, origin: [0.0, 0.0] };
+            let input = SceneInput {
+                file: &file,
+                model: &model,
+                view: &placeholder,
+                motion: None,
+                selection: None,
+                probes: &probes,
+                size,
+                grid: false,
+                handles: false,
+                text_px,
+                spring_weights: None,
+            };
+            let reach = damperlab::draw::motion::excursion(&file, &model, 1.0);
+            let view = scene::fit(&input, 20.0, reach);
+            let s = scene::build(&SceneInput { view: &view, ..input });
+            let what = format!("{} at {size:?}, {text_px} px", entry.slug);
+            // Inside the view, with the excursion: the model's outline grown by it is inside.
+            let ink = scene::extent(&s).unwrap();
+            assert!(
+                ink[0] >= 0.0 && ink[1] >= 0.0 && ink[2] <= size[0] && ink[3] <= size[1],
+                "{what}: drawn outside the view: {ink:?}"
+            );
+            let b = model_bounds(&file, &model);
+            let lo = view.to_screen([b.min[0] - reach, b.max[1] + reach]);
+            let hi = view.to_screen([b.max[0] + reach, b.min[1] - reach]);
+            assert!(
+                lo[0] >= -1e-6 && lo[1] >= -1e-6 && hi[0] <= size[0] + 1e-6 && hi[1] <= size[1] + 1e-6,
+                "{what}: the motion leaves the view"
+            );
+            // The model is not shrunk to a dot to make room.
+            assert!(hi[0] - lo[0] > size[0] / 4.0 || hi[1] - lo[1] > size[1] / 4.0, "{what}: tiny");
+            let labels: Vec<(Rect, String, Style)> = s
+                .items
+                .iter()
+                .filter_map(|i| match &i.prim {
+                    Prim::Text { at, text, align }
+                        if matches!(i.style, Style::BodyLabel | Style::LoadLabel | Style::OutputLabel) =>
+                    {
+                        Some((text_box(*at, text, *align, font_px(i.style, text_px)), text.clone(), i.style))
+                    }
+                    _ => None,
+                })
+                .collect();
+            for (k, (a, ta, _)) in labels.iter().enumerate() {
+                for (b, tb, _) in &labels[k + 1..] {
+                    assert!(!overlap(a, b), "{what}: \"{ta}\" overprints \"{tb}\"");
+                }
+            }
+            // Load and output labels keep clear of every marker (their own included).
+            let markers: Vec<[f64; 2]> = s
+                .items
+                .iter()
+                .filter(|i| i.style == Style::Output)
+                .filter_map(|i| match &i.prim {
+                    Prim::Circle { centre, .. } => Some(*centre),
+                    _ => None,
+                })
+                .collect();
+            for (r, text, _) in &labels {
+                for m in &markers {
+                    let cross = [m[0] - 7.0, m[1] - 7.0, m[0] + 7.0, m[1] + 7.0];
+                    assert!(!overlap(r, &cross), "{what}: \"{text}\" is drawn on an output marker");
+                }
+            }
+        }
+    }
+
+/// The model view's strain-energy weights: each spring drawn with its share of the mode's
+/// strain energy, the larger shares written beside it, and hit-testing as wide as the line.
+#[wasm_bindgen_test(unsupported = test)]
+fn springs_are_drawn_by_their_strain_energy_and_hit_as_drawn() {
+    let (file, model) = damperlab::catalog::load("paper-block-damper").unwrap();
+    let a = Analysis::new(&model).unwrap();
+    let energy = damperlab::solver::Energy::new(&model, &a.assembly, &a.modes);
+    let weights = damperlab::draw::glass::spring_weights(&energy, 1).unwrap();
+    let view = ViewTransform::fit(model_bounds(&file, &model), [800.0, 500.0], 30.0);
+    let probes = chart_probes(&model);
+    let s = scene::build(&SceneInput {
+        file: &file,
+        model: &model,
+        view: &view,
+        motion: None,
+        selection: None,
+        probes: &probes,
+        size: [800.0, 500.0],
+        grid: false,
+        handles: false,
+        text_px: 12.8,
+        spring_weights: Some(&weights),
+    });
+    for (k, w) in weights.iter().enumerate() {
+        let items: Vec<_> = s
+            .items
+            .iter()
+            .filter(|i| i.target == Some(Target::Spring(k)) && i.style != Style::ShareLabel)
+            .collect();
+        assert!(!items.is_empty());
+        assert!(items.iter().all(|i| i.weight == Some(*w)));
+        let label = format!("{} %", sig(w * 100.0, 2));
+        let labelled = s.items.iter().any(|i| {
+            i.style == Style::ShareLabel
+                && i.target == Some(Target::Spring(k))
+                && matches!(&i.prim, Prim::Text { text, .. } if *text == label)
+        });
+        assert_eq!(labelled, *w >= scene::SHARE_LABEL, "spring {k}: {label}");
+    }
+    // Nothing but springs carries a weight.
+    assert!(
+        s.items
+            .iter()
+            .filter(|i| i.weight.is_some())
+            .all(|i| matches!(i.target, Some(Target::Spring(_))))
+    );
+
+    // A line drawn 5 px wider is hit 2.5 px farther from its centre line.
+    let line = |weight| scene::Scene {
+        items: vec![scene::Item {
+            prim: Prim::Polyline(vec![[0.0, 0.0], [100.0, 0.0]]),
+            style: Style::Spring,
+            target: Some(Target::Spring(0)),
+            selected: false,
+            handle: None,
+            weight,
+        }],
+    };
+    let beside = [50.0, scene::HIT_TOLERANCE + 2.0];
+    assert_eq!(scene::hit(&line(None), beside, scene::HIT_TOLERANCE), None);
+    assert_eq!(
+        scene::hit(&line(Some(1.0)), beside, scene::HIT_TOLERANCE),
+        Some(Target::Spring(0))
+    );
+    assert_eq!(line(Some(1.0)).items[0].extra_width(), scene::WEIGHT_PX);
+    assert_eq!(line(Some(0.0)).items[0].extra_width(), 0.0);
 }

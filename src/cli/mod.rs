@@ -1,12 +1,16 @@
-//! The `damperlab` command line: `check`, `modes`, `energy`, `frf`, `periodic`, `matrices` and
-//! `design-damper` on model files, with human-readable tables or `--json` (documented in
-//! `docs/cli.md`).
+//! The `damperlab` command line: `check`, `modes`, `energy`, `frf`, `periodic`, `matrices`,
+//! `design-damper`, `runup` and `link` on model files, with human-readable tables or `--json`
+//! (documented in `docs/cli.md`).
 //!
 //! Exit codes: 0 success, 1 invalid model, 2 usage error (including an unreadable file),
 //! 3 an analysis that cannot be done. Messages go to stderr, results to stdout.
 
+mod designer;
 mod energy;
+mod link;
+mod matrices;
 mod output;
+mod runup;
 
 use std::io::Write;
 use std::path::PathBuf;
@@ -17,8 +21,8 @@ use serde_json::{Value, json};
 use crate::model::check::{MAX_COORDINATE, MAX_FREQUENCY_HZ};
 use crate::model::{Axis, InertiaSource, Model, ModelFile, Probe};
 use crate::solver::{
-    self, Analysis, DamperRequest, Method, Quantity, SolveError, Target, Tuning, add_damper,
-    design_damper, periodic_response,
+    self, Analysis, DamperRequest, Method, Quantity, SolveError, Target, Tuning, design_damper,
+    periodic_response,
 };
 use output::{JsonMap, Table, complex_json, fmt_num};
 
@@ -55,11 +59,16 @@ enum Command {
     Frf(FrfArgs),
     /// Response to the model's periodic loads over one period.
     Periodic(PeriodicArgs),
-    /// The matrices M, A, G, K = AᵀGA and C with DOF names.
-    Matrices(FileArgs),
+    /// The matrices M, A, G, K = AᵀGA and C with DOF names; M, K and C as a NumPy or
+    /// MATLAB/Octave script or CSV with --format.
+    Matrices(matrices::MatricesArgs),
+    /// The share link of a model (and its QR code as SVG with --qr).
+    Link(link::LinkArgs),
     /// Size a dynamic damper for a mode or an excitation frequency.
     #[command(name = "design-damper")]
     DesignDamper(DamperArgs),
+    /// Integrate a run-up of the machine's speed in time, with each output's envelope.
+    Runup(runup::RunupArgs),
     /// Print the generated benchmark model: a planar chain of N bodies (JSON).
     #[command(name = "example-chain")]
     ExampleChain(ChainArgs),
@@ -151,6 +160,10 @@ struct DamperArgs {
     /// Write the model with the damper added to this file.
     #[arg(long, value_name = "OUT.json")]
     write: Option<PathBuf>,
+    /// The output whose reduction and band are reported, `BODY@X,Y:AXIS` (or `BODY:AXIS`).
+    /// Default: the host at the mounting point, along the global axis nearest the direction.
+    #[arg(long = "output", value_name = "BODY@X,Y:AXIS")]
+    output: Option<String>,
 }
 
 /// A failure: the message for stderr and the exit code.
@@ -219,8 +232,10 @@ where
         Command::Energy(a) => energy::energy(a),
         Command::Frf(a) => frf(a),
         Command::Periodic(a) => periodic(a),
-        Command::Matrices(a) => matrices(a),
+        Command::Matrices(a) => matrices::run(a),
+        Command::Link(a) => link::run(a),
         Command::DesignDamper(a) => damper(a),
+        Command::Runup(a) => runup::runup(a),
         Command::ExampleChain(a) => {
             if (1..=crate::model::check::MAX_BODIES).contains(&a.bodies) {
                 Ok(crate::catalog::generated_chain(a.bodies, a.dashpots).to_json())
@@ -744,81 +759,6 @@ fn periodic(args: &PeriodicArgs) -> Result<String, Failure> {
     Ok(text)
 }
 
-/// The generalized harmonic forces `F(ω) = constant + ω² per_omega2` as `[re, im]` pairs.
-fn harmonic_loads_json(f: &solver::Excitation) -> Value {
-    let pairs = |v: &nalgebra::DVector<crate::model::C64>| -> Vec<[f64; 2]> {
-        v.iter().map(|c| [c.re, c.im]).collect()
-    };
-    json!({"constant": pairs(&f.constant), "per_omega2": pairs(&f.per_omega2)})
-}
-
-fn matrices(args: &FileArgs) -> Result<String, Failure> {
-    let (_, model) = load(args)?;
-    let asm = solver::Assembly::new(&model);
-    let dofs = asm.dofs.names();
-    let n = asm.len();
-    let (a, g) = solver::Assembly::adjacency(&asm.spring_rows, n);
-    let (a_d, g_d) = solver::Assembly::adjacency(&asm.dashpot_rows, n);
-    let rows_of = |links: &[crate::model::Link]| -> Vec<String> {
-        links
-            .iter()
-            .flat_map(crate::draw::method::link_row_names)
-            .collect()
-    };
-    let spring_rows = rows_of(&model.springs);
-    let dashpot_rows = rows_of(&model.dashpots);
-    let m = asm.mass_matrix();
-    if args.json {
-        let mat = |x: &nalgebra::DMatrix<f64>| -> Value {
-            Value::Array(
-                (0..x.nrows())
-                    .map(|i| json!(x.row(i).iter().copied().collect::<Vec<f64>>()))
-                    .collect(),
-            )
-        };
-        return Ok(to_json(&json!({
-            "dofs": dofs,
-            "M": mat(&m),
-            "A": {"rows": spring_rows, "matrix": mat(&a)},
-            "G": g.iter().copied().collect::<Vec<f64>>(),
-            "K": mat(&asm.stiffness),
-            "A_d": {"rows": dashpot_rows, "matrix": mat(&a_d)},
-            "G_d": g_d.iter().copied().collect::<Vec<f64>>(),
-            "C": mat(&asm.damping),
-            "rayleigh": {"alpha": asm.alpha, "beta": asm.beta},
-            "F": harmonic_loads_json(&asm.harmonic_forces(&model)),
-            "frequencies_hz": solver::base_grid(&model.sweep),
-            "convention": "K = Aᵀ diag(G) A; C = αM + βK + A_dᵀ diag(G_d) A_d; three rows per link (its x, y and rotation); F(ω) = constant + ω² per_omega2, entries [re, im]",
-        })));
-    }
-    let mut text = String::new();
-    text += &format!("DOFs: {}\n\nM (mass matrix, diagonal)\n", dofs.join(", "));
-    text += &output::matrix_table(&dofs, &dofs, &m);
-    if a.nrows() > 0 {
-        text += "\nA (adjacency: link deformations per DOF; three rows per spring)\n";
-        text += &output::matrix_table(&spring_rows, &dofs, &a);
-        text += "\nG (spring stiffnesses, the diagonal)\n";
-        text += &output::matrix_table(
-            &spring_rows,
-            &["G".to_owned()],
-            &nalgebra::DMatrix::from_column_slice(g.len(), 1, g.as_slice()),
-        );
-    }
-    text += "\nK = AᵀGA (stiffness matrix)\n";
-    text += &output::matrix_table(&dofs, &dofs, &asm.stiffness);
-    if a_d.nrows() > 0 {
-        text += "\nA_d (dashpot adjacency)\n";
-        text += &output::matrix_table(&dashpot_rows, &dofs, &a_d);
-    }
-    text += &format!(
-        "\nC = αM + βK + A_dᵀG_dA_d (α = {}, β = {})\n",
-        fmt_num(asm.alpha),
-        fmt_num(asm.beta)
-    );
-    text += &output::matrix_table(&dofs, &dofs, &asm.damping);
-    Ok(text)
-}
-
 fn damper(args: &DamperArgs) -> Result<String, Failure> {
     let (file, model) = load(&args.file)?;
     let tuning = Tuning::parse(&args.tuning).ok_or_else(|| {
@@ -854,8 +794,8 @@ fn damper(args: &DamperArgs) -> Result<String, Failure> {
         target,
         mass_ratio: args.mass_ratio,
     };
-    // The design needs the undamped modes only.
-    let analysis = Analysis::for_response(&model)?;
+    // The design needs the undamped modes only; the band's grid also visits the damped poles.
+    let mut analysis = Analysis::for_response(&model)?;
     let design = design_damper(
         &model,
         &analysis.assembly,
@@ -863,18 +803,25 @@ fn damper(args: &DamperArgs) -> Result<String, Failure> {
         &request,
         tuning,
     )?;
+    if let Err(e) = analysis.complete() {
+        eprintln!(
+            "damperlab: warning: {e}; the band's grid visits the undamped natural frequencies only"
+        );
+    }
+    let (new_file, effect) = designer::effect(
+        &file,
+        &model,
+        &analysis,
+        &request,
+        &design,
+        args.output.as_deref(),
+    )?;
     if let Some(path) = &args.write {
-        let (new_file, _) = add_damper(&file, &model, &request, &design);
-        // The result must itself be a valid model; anything else is a bug worth reporting.
-        Model::check(&new_file).map_err(|e| Failure {
-            code: EXIT_ANALYSIS,
-            message: format!("the damped model is invalid: {e}"),
-        })?;
         std::fs::write(path, new_file.to_json())
             .map_err(|e| Failure::usage(format!("cannot write {}: {e}", path.display())))?;
     }
     if args.file.json {
-        return Ok(to_json(&json!({
+        let mut doc = json!({
             "tuning": design.tuning.name(),
             "mode": design.mode,
             "mode_frequency_hz": design.mode_frequency_hz,
@@ -889,7 +836,12 @@ fn damper(args: &DamperArgs) -> Result<String, Failure> {
             "tuned_frequency_hz": design.tuned_frequency_hz,
             "zeta": design.zeta,
             "written": args.write.as_ref().map(|p| p.display().to_string()),
-        })));
+        });
+        let map = doc.as_object_mut().expect("an object");
+        for (key, value) in designer::json_keys(&design, &effect) {
+            map.insert(key.to_owned(), value);
+        }
+        return Ok(to_json(&doc));
     }
     let mut text = format!(
         "dynamic damper on \"{}\" at ({}, {}) along {}°, tuning: {}\n",
@@ -958,7 +910,9 @@ fn damper(args: &DamperArgs) -> Result<String, Failure> {
         fmt_num(design.damping),
         "N·s/m".into(),
     ]);
+    let notes = designer::text(&design, &effect, &mut t);
     text += &t.render();
+    text += &notes;
     if design.repeated_modes.len() > 1 {
         text += &format!(
             "note: the target frequency is (nearly) repeated: modes {} lie within {} % of each other, so their shapes are one eigenspace and M_eff = 1/Σ(nᵀTφ)² sums over all of them\n",

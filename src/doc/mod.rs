@@ -14,6 +14,7 @@
 //! document it began with.
 
 pub mod autosave;
+pub mod designer;
 pub mod edit;
 pub mod fields;
 pub mod target;
@@ -25,6 +26,7 @@ use crate::catalog;
 use crate::model::{Axis, Model, ModelError, ModelFile, Probe};
 use crate::solver::Quantity;
 
+pub use designer::{Baseline, DesignTarget, Designer};
 pub use edit::{Edit, Grip, Handle, MassFrom, PointEnd};
 pub use fields::FieldSpec;
 pub use target::Target;
@@ -37,6 +39,9 @@ pub enum Source {
     File(String),
     /// Made in the editor ("new model").
     New,
+    /// Opened from a share link: not the student's own until they keep it (autosave leaves
+    /// their own model alone meanwhile).
+    Link,
 }
 
 /// What the model view animates.
@@ -69,6 +74,12 @@ pub enum Offer {
         name: String,
         text: String,
     },
+    /// Go back to the student's own autosaved model (after opening a shared one).
+    BackToOwn,
+    /// Keep the shared model as the student's own.
+    AdoptShared,
+    /// Go back to the edited model the student left for another (kept in this browser).
+    BackToKept,
 }
 
 /// A message above the panels.
@@ -196,6 +207,15 @@ pub struct AppState {
     /// Present mode: the view pans, zooms and selects; nothing is edited.
     pub present: bool,
     pub pending_delete: Option<PendingDelete>,
+    /// The dynamic-damper designer's settings.
+    pub designer: Designer,
+    /// What the chart compares the current model with.
+    pub baseline: Option<Baseline>,
+    /// The embed mode: only the model view and the chart.
+    pub embed: bool,
+    /// Large text and thick lines for the back of a lecture hall (a preference of the device,
+    /// kept when another model opens).
+    pub large_text: bool,
 }
 
 /// Everything that can happen to the state.
@@ -209,6 +229,26 @@ pub enum Action {
     },
     /// A model with nothing but ground.
     NewModel,
+    /// Open a model from a share link with the link's view: an undoable step, as opening any
+    /// model; the student's own autosaved model is kept.
+    OpenShared {
+        file: Box<ModelFile>,
+        view: View,
+        notice: Option<Notice>,
+        /// [`Source::Link`] while the student has a model of their own to keep (autosave
+        /// waits); else what it is (a built-in model, a shared file), as any model opened.
+        source: Source,
+    },
+    /// Keep the model opened from a link as the student's own (autosave takes it from now on).
+    AdoptShared,
+    /// Open a stored document (the student's own model, back from a shared one): undoable.
+    OpenStored {
+        file: Box<ModelFile>,
+        source: Source,
+    },
+    /// Show only the model view and the chart (a course page's frame).
+    SetEmbed(bool),
+    SetLargeText(bool),
     /// Start from a stored document (autosave): no undo step, with a notice.
     Restore {
         file: Box<ModelFile>,
@@ -237,6 +277,9 @@ pub enum Action {
     RequestDelete(Target),
     ConfirmDelete,
     CancelDelete,
+    /// Escape: closes the topmost thing open (the question before a delete, the designer, the
+    /// chosen part's numbers, a notice).
+    Escape,
     Select(Option<Target>),
     SelectMode(usize),
     SetAnimation(Animation),
@@ -249,6 +292,19 @@ pub enum Action {
     SetTool(Tool),
     SetToolOptions(ToolOptions),
     SetPresent(bool),
+    /// The damper designer's settings (brought into range).
+    SetDesigner(Designer),
+    /// The damper designer's mounting point, picked on a body in the model view.
+    SetDamperPoint {
+        body: usize,
+        at: [f64; 2],
+    },
+    /// Put a designed dynamic damper into the model (one undo step); the model before it
+    /// becomes the chart's baseline.
+    AddDynamicDamper(Box<ModelFile>),
+    /// Keep the current model as the chart's baseline.
+    PinBaseline(String),
+    ClearBaseline,
     /// A message from the page itself (storage unavailable, a file that could not be read).
     Notify(Notice),
     DismissNotice,
@@ -282,6 +338,10 @@ impl AppState {
             tool_options: ToolOptions::default(),
             present: false,
             pending_delete: None,
+            designer: Designer::default(),
+            baseline: None,
+            embed: false,
+            large_text: false,
         }
     }
 
@@ -295,6 +355,32 @@ impl AppState {
             file: self.file.clone(),
             source: self.source.clone(),
         }
+    }
+
+    /// Whether the document is the student's own, to be kept when another model opens:
+    /// anything but a shared model or an untouched built-in one (an edited built-in model is
+    /// theirs).
+    pub fn is_own(&self) -> bool {
+        match self.source {
+            Source::Link => false,
+            Source::Builtin(_) => catalog::unchanged(&self.file).is_none(),
+            Source::File(_) => true,
+            // A new model that is still empty holds nothing to keep.
+            Source::New => !self.file.bodies.is_empty(),
+        }
+    }
+
+    /// `opened`, saying that the student's edited model is kept when they had one.
+    fn switched(&self, mut opened: AppState) -> AppState {
+        if self.is_own() {
+            let name = self.file.name.clone().unwrap_or_else(|| "your model".to_owned());
+            opened.notice = Some(Notice {
+                text: format!("Your model “{name}” is kept in this browser."),
+                error: false,
+                offers: vec![Offer::BackToKept],
+            });
+        }
+        opened
     }
 
     pub fn can_undo(&self) -> bool {
@@ -311,7 +397,9 @@ impl AppState {
         let mut next = self.clone();
         match action {
             Action::OpenBuiltin(slug) => match catalog::load(&slug) {
-                Ok((file, model)) => return Some(self.opened(file, model, Source::Builtin(slug))),
+                Ok((file, model)) => {
+                    return Some(self.switched(self.opened(file, model, Source::Builtin(slug))));
+                }
                 Err(e) => {
                     next.notice = Some(Notice::error(format!(
                         "Cannot open the built-in model “{slug}”: {e}"
@@ -319,7 +407,9 @@ impl AppState {
                 }
             },
             Action::OpenText { name, text } => match Model::from_json(&text) {
-                Ok((file, model)) => return Some(self.opened(file, model, Source::File(name))),
+                Ok((file, model)) => {
+                    return Some(self.switched(self.opened(file, model, Source::File(name))));
+                }
                 Err(e) => {
                     next.notice = Some(Notice::error(format!(
                         "“{name}” was not opened — the current model is kept. {}",
@@ -332,8 +422,48 @@ impl AppState {
                 let Ok(model) = Model::check(&file) else {
                     unreachable!("an empty model is valid")
                 };
-                return Some(self.opened(file, model, Source::New));
+                return Some(self.switched(self.opened(file, model, Source::New)));
             }
+            Action::OpenShared {
+                file,
+                view,
+                notice,
+                source,
+            } => {
+                let model = Model::check(&file).ok()?;
+                let mut opened = self.opened(*file, model, source);
+                let dofs = opened
+                    .model
+                    .bodies
+                    .iter()
+                    .map(|b| b.free.iter().filter(|&&f| f).count())
+                    .sum::<usize>();
+                let s = opened.model.sweep;
+                opened.view = View {
+                    mode: view.mode.min(dofs.saturating_sub(1)),
+                    excitation_hz: view.excitation_hz.map(|f| f.clamp(s.f_min_hz, s.f_max_hz)),
+                    hidden: {
+                        let n = chart_probes(&opened.model).len();
+                        view.hidden.into_iter().filter(|&h| h < n).collect()
+                    },
+                    ..view
+                };
+                opened.notice = notice;
+                return Some(opened);
+            }
+            Action::AdoptShared => {
+                if self.source != Source::Link {
+                    return None;
+                }
+                next.source = Source::File("a shared link".to_owned());
+                next.notice = None;
+            }
+            Action::OpenStored { file, source } => {
+                let model = Model::check(&file).ok()?;
+                return Some(self.opened(*file, model, source));
+            }
+            Action::SetEmbed(on) => next.embed = on,
+            Action::SetLargeText(on) => next.large_text = on,
             Action::Restore {
                 file,
                 source,
@@ -491,8 +621,60 @@ impl AppState {
                 }
                 next.status = None;
             }
+            Action::SetDesigner(d) => next.designer = d.clamped(),
+            Action::SetDamperPoint { body, at } => {
+                let b = self.file.bodies.get(body)?;
+                next.designer.host = Some(b.id.clone());
+                next.designer.at = Some(at);
+                next.designer.open = true;
+                if next.tool == Tool::DamperPoint {
+                    next.tool = Tool::Select;
+                }
+            }
+            Action::AddDynamicDamper(file) => {
+                if self.present {
+                    next.status = Some(present_refusal());
+                } else {
+                    let before = self.file.clone();
+                    let mut done = self.changed(&Edit::Replace(file), true);
+                    if done.file != self.file {
+                        done.baseline = Some(Baseline {
+                            file: before,
+                            label: "before the damper".to_owned(),
+                        });
+                        // The damper is now a part of the model; a next one starts afresh.
+                        done.designer = Designer {
+                            open: false,
+                            host: None,
+                            at: None,
+                            target: DesignTarget::Mode(0),
+                            mistune: 1.0,
+                            ..self.designer.clone()
+                        };
+                    }
+                    return Some(done);
+                }
+            }
+            Action::PinBaseline(label) => {
+                next.baseline = Some(Baseline {
+                    file: self.file.clone(),
+                    label,
+                })
+            }
+            Action::ClearBaseline => next.baseline = None,
             Action::Notify(notice) => next.notice = Some(notice),
             Action::DismissNotice => next.notice = None,
+            Action::Escape => {
+                if next.pending_delete.is_some() {
+                    next.pending_delete = None;
+                } else if next.designer.open {
+                    next.designer.open = false;
+                } else if next.selection.is_some() {
+                    next.selection = None;
+                } else {
+                    next.notice = None;
+                }
+            }
         }
         (next != *self).then_some(next)
     }
@@ -508,6 +690,31 @@ impl AppState {
         next.tool = self.tool;
         next.tool_options = self.tool_options;
         next.present = self.present;
+        next.embed = self.embed;
+        next.large_text = self.large_text;
+        // What still applies of the view stays: the chart's quantity and scale, the
+        // animation's settings, and a cursor the student moved, where it is inside the new
+        // model's range (else the new model's own excitation frequency).
+        let range = next.model.sweep;
+        let moved = self.view.excitation_hz.filter(|f| {
+            Some(*f) != self.model.excitation_hz && (range.f_min_hz..=range.f_max_hz).contains(f)
+        });
+        next.view = View {
+            excitation_hz: moved.or(next.view.excitation_hz),
+            quantity: self.view.quantity,
+            log_scale: self.view.log_scale,
+            amplitude: self.view.amplitude,
+            playing: self.view.playing,
+            animation: self.view.animation,
+            ..next.view
+        };
+        // The designer stays as it was, but for where it acts: another model, other bodies.
+        next.designer = Designer {
+            host: None,
+            at: None,
+            output: None,
+            ..self.designer.clone()
+        };
         next
     }
 

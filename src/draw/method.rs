@@ -146,25 +146,34 @@ impl LinkStep {
             }
         }
         let g = DMatrix::from_diagonal(&nalgebra::DVector::from_column_slice(&rows.values));
-        // The same sums, in the same order, as the assembly's `LinkRows::add_to`.
+        // Ascending and once each, by insertion: the page carries no sort for this (each
+        // sort instantiated costs it kilobytes), and a link touches at most six DOFs.
+        let mut dofs: Vec<usize> = Vec::with_capacity(rows.dofs.len());
+        for &k in &rows.dofs {
+            if let Err(at) = dofs.binary_search(&k) {
+                dofs.insert(at, k);
+            }
+        }
+        // The same sums, in the same order, as the assembly's `LinkRows::add_to`, entry by
+        // entry in row-major order.
         let mut part: Vec<(usize, usize, f64)> = Vec::new();
-        let mut dofs = rows.dofs.clone();
-        dofs.sort_unstable();
-        dofs.dedup();
-        for (ka, &ia) in rows.dofs.iter().enumerate() {
-            for (kb, &ib) in rows.dofs.iter().enumerate() {
-                let mut sum = 0.0;
-                for r in 0..3 {
-                    sum += rows.rows[r][ka] * rows.values[r] * rows.rows[r][kb];
+        for &ia in &dofs {
+            for &ib in &dofs {
+                let mut total = 0.0;
+                for (ka, _) in rows.dofs.iter().enumerate().filter(|e| *e.1 == ia) {
+                    for (kb, _) in rows.dofs.iter().enumerate().filter(|e| *e.1 == ib) {
+                        let mut sum = 0.0;
+                        for r in 0..3 {
+                            sum += rows.rows[r][ka] * rows.values[r] * rows.rows[r][kb];
+                        }
+                        total += sum;
+                    }
                 }
-                match part.iter_mut().find(|(i, j, _)| (*i, *j) == (ia, ib)) {
-                    Some(entry) => entry.2 += sum,
-                    None => part.push((ia, ib, sum)),
+                if total != 0.0 {
+                    part.push((ia, ib, total));
                 }
             }
         }
-        part.retain(|e| e.2 != 0.0);
-        part.sort_by_key(|e| (e.0, e.1));
         LinkStep {
             id: link.id.clone(),
             dofs,
@@ -476,10 +485,7 @@ fn couplings(asm: &Assembly, modes: &Modes, c_hat: &DMatrix<f64>) -> Vec<ModalCo
             });
         }
     }
-    list.sort_by(|a, b| {
-        let key = |c: &ModalCoupling| c.index.unwrap_or(f64::INFINITY);
-        key(b).total_cmp(&key(a))
-    });
+    crate::sort::by_key(&mut list, |c| -c.index.unwrap_or(f64::INFINITY));
     list
 }
 

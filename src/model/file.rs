@@ -8,6 +8,9 @@
 //! Reading goes text → `serde_json::Value` (syntax errors carry line and column) → `ModelFile`
 //! by a small field reader that names the element and field of every problem, so that
 //! `"mass": "abc"` reads as `bodies[0] ("block"): mass must be a number, got the string "abc"`.
+//! The `Value` keeps each number's text (serde_json's `arbitrary_precision`), and the reader
+//! turns it into an `f64` with the standard library's correctly rounded parser: a number
+//! reads back bit for bit, and one beyond f64's range is refused by field.
 //! The format is documented field by field in `docs/model-format.md`.
 
 use serde::Serialize;
@@ -17,8 +20,8 @@ use super::error::{Collection, Issues, Location, ModelError};
 
 /// The `format` tag every model file carries.
 pub const FORMAT: &str = "damperlab-model";
-/// The format version this code reads and writes.
-pub const VERSION: u64 = 1;
+/// The format version this code reads and writes (older ones are migrated, see [`super::migrate`]).
+pub use super::migrate::VERSION;
 /// Largest model text accepted, so that a hostile file cannot exhaust memory (bytes).
 pub const MAX_TEXT_BYTES: usize = 4 << 20;
 
@@ -379,7 +382,8 @@ impl ModelFile {
                 format!("a model must be a JSON object, got {}", describe(value)),
             ));
         };
-        check_format_and_version(map)?;
+        check_format(map)?;
+        let map = &*super::migrate::migrate(map)?;
         let mut issues = Issues::default();
         let mut top = Obj::new(map, Location::default(), &mut issues);
         let name = top.opt_string("name");
@@ -459,36 +463,16 @@ fn json_error_message(e: &serde_json::Error) -> String {
     format!("the file is not valid JSON: {message}")
 }
 
-fn check_format_and_version(map: &Map<String, Value>) -> Result<(), ModelError> {
+fn check_format(map: &Map<String, Value>) -> Result<(), ModelError> {
     match map.get("format") {
-        Some(Value::String(s)) if s == FORMAT => {}
-        Some(other) => {
-            return Err(ModelError::single(
-                Location::default().with_field("format"),
-                format!("format must be \"{FORMAT}\", got {}", describe(other)),
-            ));
-        }
-        None => {
-            return Err(ModelError::single(
-                Location::default().with_field("format"),
-                format!(
-                    "missing field \"format\": a DamperLab model says \"format\": \"{FORMAT}\""
-                ),
-            ));
-        }
-    }
-    match map.get("version") {
-        Some(v) if v.as_u64() == Some(VERSION) => Ok(()),
+        Some(Value::String(s)) if s == FORMAT => Ok(()),
         Some(other) => Err(ModelError::single(
-            Location::default().with_field("version"),
-            format!(
-                "unknown version {}; this DamperLab reads version {VERSION}",
-                compact(other)
-            ),
+            Location::default().with_field("format"),
+            format!("format must be \"{FORMAT}\", got {}", describe(other)),
         )),
         None => Err(ModelError::single(
-            Location::default().with_field("version"),
-            format!("missing field \"version\" (this DamperLab reads version {VERSION})"),
+            Location::default().with_field("format"),
+            format!("missing field \"format\": a DamperLab model says \"format\": \"{FORMAT}\""),
         )),
     }
 }
@@ -505,8 +489,19 @@ fn describe(value: &Value) -> String {
     }
 }
 
+/// Why `value`, given for `field`, is not an `f64`.
+fn not_a_number(field: &str, value: &Value) -> String {
+    match value {
+        // A parsed number is kept as text; only one beyond f64's range fails to read.
+        Value::Number(n) => {
+            format!("{field} is out of range: {n} is beyond the largest number (about 1.8e308)")
+        }
+        other => format!("{field} must be a number, got {}", describe(other)),
+    }
+}
+
 /// A value as short JSON text (strings longer than 40 characters are cut).
-fn compact(value: &Value) -> String {
+pub(crate) fn compact(value: &Value) -> String {
     let text = value.to_string();
     if text.chars().count() > 40 {
         let cut: String = text.chars().take(37).collect();
@@ -566,7 +561,7 @@ impl<'m, 'i> Obj<'m, 'i> {
         match value.as_f64() {
             Some(x) => Some(x),
             None => {
-                let message = format!("{field} must be a number, got {}", describe(value));
+                let message = not_a_number(field, value);
                 self.problem(field, message);
                 None
             }
@@ -1089,10 +1084,7 @@ fn read_harmonic(m: &Map<String, Value>, field: &str, o: &mut Obj<'_, '_>) -> Op
             Some(v) => match v.as_f64() {
                 Some(x) => Ok(Some(x)),
                 None => {
-                    o.problem(
-                        field,
-                        format!("{field}.{name} must be a number, got {}", describe(v)),
-                    );
+                    o.problem(field, not_a_number(&format!("{field}.{name}"), v));
                     Err(())
                 }
             },

@@ -13,15 +13,18 @@ use yew::prelude::*;
 use super::StateHandle;
 use super::chart_view::ChartView;
 use super::controls::AnimationControls;
+use super::designer::DesignerPanel;
+use super::glass_box::GlassBox;
 use super::header::{Header, download};
 use super::model_view::ModelView;
 use super::modes_table::ModesTable;
 use super::properties::Properties;
-use super::results::{Results, compute};
+use super::results::{Refined, Results, ResultsKey, compare, compute, refine};
 use super::toolbar::Toolbar;
-use super::{storage, telemetry};
-use crate::doc::{Action, Notice, Offer, autosave};
-use crate::solver::{Harmonic, Method, ModeDamping, statespace};
+use super::{share, storage, telemetry};
+use crate::doc::{Action, DesignTarget, Notice, Offer, Source, autosave};
+use crate::draw::design::plan;
+use crate::solver::{Harmonic, Method};
 
 /// Whether a key event is aimed at a text field, whose own undo it must not take.
 fn in_text_field(e: &web_sys::KeyboardEvent) -> bool {
@@ -38,7 +41,17 @@ fn in_text_field(e: &web_sys::KeyboardEvent) -> bool {
 
 #[component]
 pub fn App() -> Html {
-    let boot = use_memo((), |_| storage::startup());
+    // The autosaved document (or the default), then whatever link the address carries.
+    let boot = use_memo((), |_| {
+        let (mut state, autosave) = storage::startup();
+        // This device's preferences: large text; no animation that starts by itself when the
+        // system asks for reduced motion.
+        state.large_text = storage::large_text();
+        if storage::reduced_motion() {
+            state.view.playing = false;
+        }
+        (share::opened(state, &share::fragment()), autosave)
+    });
     let state: StateHandle = {
         let boot = boot.clone();
         use_reducer(move || boot.0.clone())
@@ -46,6 +59,17 @@ pub fn App() -> Html {
     let autosave_on = use_mut_ref(|| boot.1);
     let revision = state.revision;
     let quantity = state.view.quantity;
+
+    // Large text: the page's root font grows (every rem with it), and the canvases follow.
+    use_effect_with(state.large_text, |&on| {
+        if let Some(root) = web_sys::window()
+            .and_then(|w| w.document())
+            .and_then(|d| d.document_element())
+        {
+            let _ = root.class_list().toggle_with_force("large-text", on);
+        }
+        storage::set_large_text(on);
+    });
 
     // The latest state, for work scheduled outside a render.
     let latest = use_mut_ref(|| (*state).clone());
@@ -143,66 +167,134 @@ pub fn App() -> Html {
         })
     };
 
-    // With dashpots, each mode's exact damping needs the state-space eigenvalues, which the
-    // chart and the animation do not: they are computed right after the frame is painted, so
-    // an edit redraws at once and the ζ column follows.
-    let damped = use_state(|| None::<(u64, Rc<Vec<ModeDamping>>)>);
-    let latest_result = use_mut_ref(|| computed.revision);
-    *latest_result.borrow_mut() = computed.revision;
+    // With dashpots, each mode's exact damping and the resonances the sweep must sample need
+    // the damped poles (the state-space eigenvalues), which the first drawing does without:
+    // they are computed right after the frame is painted (not while a drag goes on), then the
+    // ζ column fills in and the chart is redrawn with its points around the true peaks.
+    let refined = use_state(|| None::<Rc<Refined>>);
+    let latest_result = use_mut_ref(|| (computed.revision, computed.quantity));
+    *latest_result.borrow_mut() = (computed.revision, computed.quantity);
     {
-        let (computed, damped, latest_result) =
-            (computed.clone(), damped.clone(), latest_result.clone());
-        use_effect_with(computed.revision, move |&revision| {
-            let exact = computed
-                .analysis
-                .as_ref()
-                .as_ref()
-                .map(|a| a.modes.damping_is_exact())
-                .unwrap_or(true);
-            if !exact {
-                let later = Closure::once_into_js(move || {
-                    // A newer result will schedule its own.
-                    if *latest_result.borrow() != revision {
-                        return;
+        let (computed, refined, latest_result) =
+            (computed.clone(), refined.clone(), latest_result.clone());
+        let dragging = state.gesture.is_some();
+        use_effect_with(
+            (computed.revision, computed.quantity, dragging),
+            move |&(revision, quantity, dragging)| {
+                let needed = computed
+                    .analysis
+                    .as_ref()
+                    .as_ref()
+                    .is_ok_and(|a| a.poles.is_none());
+                if needed && !dragging {
+                    let later = Closure::once_into_js(move || {
+                        // A newer result will schedule its own.
+                        if *latest_result.borrow() != (revision, quantity) {
+                            return;
+                        }
+                        let start = telemetry::now();
+                        if let Some(r) = refine(&computed) {
+                            telemetry::damped_modes(telemetry::now() - start);
+                            refined.set(Some(Rc::new(r)));
+                        }
+                    });
+                    if let Some(w) = web_sys::window() {
+                        let _ = w.set_timeout_with_callback_and_timeout_and_arguments_0(
+                            later.unchecked_ref(),
+                            0,
+                        );
                     }
-                    let Ok(a) = computed.analysis.as_ref() else {
-                        return;
-                    };
-                    let start = telemetry::now();
-                    if let Ok(d) = statespace::mode_damping(&a.assembly, &a.modes) {
-                        telemetry::damped_modes(telemetry::now() - start);
-                        damped.set(Some((revision, Rc::new(d))));
-                    }
-                });
-                if let Some(w) = web_sys::window() {
-                    let _ = w.set_timeout_with_callback_and_timeout_and_arguments_0(
-                        later.unchecked_ref(),
-                        0,
-                    );
                 }
-            }
-        });
+            },
+        );
     }
-    let exact_damping = damped
+    let refined = refined
         .as_ref()
-        .filter(|(r, _)| *r == computed.revision)
-        .map(|(_, d)| d.clone());
+        .filter(|r| r.revision == computed.revision && r.quantity == computed.quantity)
+        .cloned();
+
+    let response = refined
+        .as_ref()
+        .map(|r| r.response.clone())
+        .unwrap_or_else(|| computed.response.clone());
+
+    // The damper designer's plan, and the other models the chart compares with.
+    let plan = {
+        let (computed, designer, file) =
+            (computed.clone(), state.designer.clone(), state.file.clone());
+        let cursor = matches!(designer.target, DesignTarget::Cursor).then(|| excitation.to_bits());
+        use_memo((computed.revision, designer.clone(), cursor), move |_| {
+            if !designer.open {
+                return None;
+            }
+            let a = computed.analysis.as_ref().as_ref().ok()?;
+            // The plan needs the model it was computed for (a drag may run ahead of it).
+            Rc::ptr_eq(&file, &computed.file)
+                .then(|| plan(&designer, &computed.file, &computed.model, a, excitation))
+        })
+    };
+    let preview = {
+        let (plan, computed, response) = (plan.clone(), computed.clone(), response.clone());
+        use_memo(
+            (Rc::as_ptr(&plan) as usize, Rc::as_ptr(&response) as usize),
+            move |_| {
+                let Some(Ok(p)) = plan.as_ref() else {
+                    return None;
+                };
+                let r = response.as_ref().as_ref()?;
+                compare(
+                    &p.file,
+                    &computed.model,
+                    &computed.probes,
+                    &r.frequencies_hz,
+                    r.quantity,
+                )
+            },
+        )
+    };
+    let baseline = {
+        let (base, computed, response) =
+            (state.baseline.clone(), computed.clone(), response.clone());
+        let key = base
+            .as_ref()
+            .map(|b| Rc::as_ptr(&b.file) as usize)
+            .unwrap_or(0);
+        use_memo((key, Rc::as_ptr(&response) as usize), move |_| {
+            let b = base.as_ref()?;
+            let r = response.as_ref().as_ref()?;
+            compare(
+                &b.file,
+                &computed.model,
+                &computed.probes,
+                &r.frequencies_hz,
+                r.quantity,
+            )
+        })
+    };
 
     let results = Results {
-        key: (
-            computed.revision,
-            computed.quantity,
-            excitation.to_bits(),
-            exact_damping.is_some(),
-        ),
+        key: ResultsKey {
+            revision: computed.revision,
+            quantity: computed.quantity,
+            excitation_bits: excitation.to_bits(),
+            refined: refined.is_some(),
+            plan: Rc::as_ptr(&plan) as usize,
+            preview: Rc::as_ptr(&preview) as usize,
+            baseline: Rc::as_ptr(&baseline) as usize,
+        },
         model: computed.model.clone(),
         analysis: computed.analysis.clone(),
         probes: computed.probes.clone(),
-        response: computed.response.clone(),
+        response,
         excitation_hz: excitation,
         forced: (*forced).clone(),
-        exact_damping,
+        exact_damping: refined.as_ref().map(|r| r.damping.clone()),
+        exact_poles: refined.as_ref().map(|r| r.poles.clone()),
+        derived: computed.derived.clone(),
         inputs: computed.inputs.clone(),
+        plan: plan.clone(),
+        preview: preview.clone(),
+        baseline: baseline.clone(),
     };
 
     // Autosave: a while after the last edit, and when a drag ends.
@@ -221,7 +313,9 @@ pub fn App() -> Html {
                 if let (Some(w), Some((id, _))) = (&window, save_timer.borrow_mut().take()) {
                     w.clear_timeout_with_handle(id);
                 }
-                if *autosave_on.borrow() && !dragging {
+                // A model opened from a link is not the student's own until kept: their own stays.
+                let shared = latest.borrow().source == Source::Link;
+                if *autosave_on.borrow() && !dragging && !shared {
                     let dispatcher = state.dispatcher();
                     let on = autosave_on.clone();
                     let save = Closure::<dyn FnMut()>::new(move || {
@@ -243,12 +337,31 @@ pub fn App() -> Html {
         );
     }
 
-    // Undo and redo for the whole page (a text field keeps its own).
+    // Leaving an edited model for another: it is kept in this browser (the notice and the model
+    // menu offer it back), before autosave stores the new one in its place.
+    {
+        let left = use_mut_ref(|| (*state).clone());
+        let state = state.clone();
+        use_effect_with(state.document, move |_| {
+            let before = left.replace((*state).clone());
+            if before.document != state.document && before.is_own() && state.source != Source::Link {
+                storage::park(&before);
+            }
+        });
+    }
+
+    // Undo and redo for the whole page (a text field keeps its own), and Escape.
     {
         let dispatcher = state.dispatcher();
         use_effect_with((), move |_| {
             let on_key = Closure::<dyn FnMut(web_sys::KeyboardEvent)>::new(
                 move |e: web_sys::KeyboardEvent| {
+                    // Escape closes what is open (the view and the share panel handle their own
+                    // first, and mark the event).
+                    if e.key() == "Escape" && !e.default_prevented() {
+                        dispatcher.dispatch(Action::Escape);
+                        return;
+                    }
                     if !(e.ctrl_key() || e.meta_key()) || e.alt_key() || in_text_field(&e) {
                         return;
                     }
@@ -272,6 +385,33 @@ pub fn App() -> Html {
                     let _ = w.remove_event_listener_with_callback(
                         "keydown",
                         on_key.as_ref().unchecked_ref(),
+                    );
+                }
+            }
+        });
+    }
+
+    // A link pasted into the address of the open page opens too.
+    {
+        let (dispatcher, latest) = (state.dispatcher(), latest.clone());
+        use_effect_with((), move |_| {
+            let on_hash = Closure::<dyn FnMut()>::new(move || {
+                for action in share::open_fragment(&latest.borrow(), &share::fragment()) {
+                    dispatcher.dispatch(action);
+                }
+            });
+            let window = web_sys::window();
+            if let Some(w) = &window {
+                let _ = w.add_event_listener_with_callback(
+                    "hashchange",
+                    on_hash.as_ref().unchecked_ref(),
+                );
+            }
+            move || {
+                if let Some(w) = window {
+                    let _ = w.remove_event_listener_with_callback(
+                        "hashchange",
+                        on_hash.as_ref().unchecked_ref(),
                     );
                 }
             }
@@ -308,15 +448,42 @@ pub fn App() -> Html {
         html! { <div class="notice" role="alert"><span>{ format!("This model cannot be analysed: {e}") }</span></div> }
     });
 
+    // A model file dropped anywhere on the page opens, as one chosen with "Open…".
+    let on_drag_over = Callback::from(|e: DragEvent| e.prevent_default());
+    let on_drop = {
+        let state = state.clone();
+        Callback::from(move |e: DragEvent| {
+            e.prevent_default();
+            let Some(file) = e
+                .data_transfer()
+                .and_then(|d| d.files())
+                .and_then(|f| f.get(0))
+            else {
+                return;
+            };
+            let name = file.name();
+            let state = state.clone();
+            wasm_bindgen_futures::spawn_local(async move {
+                let text = wasm_bindgen_futures::JsFuture::from(file.text()).await;
+                let text = text.ok().and_then(|t| t.as_string()).unwrap_or_default();
+                state.dispatch(Action::OpenText { name, text });
+            });
+        })
+    };
+    let embed = state.embed;
+
     html! {
         <ContextProvider<StateHandle> context={state.clone()}>
-            <div class="app">
+            <div class={classes!("app", embed.then_some("embed"))} ondragover={on_drag_over} ondrop={on_drop}>
                 <Header />
                 { for notice }
                 { for failure }
                 <main class="layout">
                     <section class="panel panel-model" aria-labelledby="model-heading">
-                        <h2 id="model-heading">{ "Model" }</h2>
+                        <div class="model-head">
+                            <h2 id="model-heading">{ "Model" }</h2>
+                            { about(state.file.name.as_deref(), state.file.description.as_deref()) }
+                        </div>
                         <Toolbar />
                         { for confirm }
                         <ModelView results={results.clone()} />
@@ -330,6 +497,10 @@ pub fn App() -> Html {
                         <h2 id="chart-heading">{ "Frequency response" }</h2>
                         <ChartView results={results.clone()} />
                     </section>
+                    <div class="panel-tools">
+                        <DesignerPanel results={results.clone()} />
+                        <GlassBox results={results.clone()} />
+                    </div>
                     <section class="panel panel-properties" aria-labelledby="properties-heading">
                         <h2 id="properties-heading">{ "Properties" }</h2>
                         <Properties />
@@ -380,6 +551,40 @@ fn notice_view(n: &Notice, state: &StateHandle) -> Html {
                     Callback::from(move |_| state.dispatch(Action::Undo)),
                 )
             }
+            Offer::BackToOwn => {
+                let state = state.clone();
+                (
+                    "Back to my model".to_owned(),
+                    "notice-back-to-own",
+                    Callback::from(move |_| match storage::stored() {
+                        Some((file, source)) => state.dispatch(Action::OpenStored { file, source }),
+                        None => state.dispatch(Action::Notify(Notice::error(
+                            "Your own model is no longer in this browser's storage.",
+                        ))),
+                    }),
+                )
+            }
+            Offer::BackToKept => {
+                let state = state.clone();
+                (
+                    "Back to it".to_owned(),
+                    "notice-back-to-kept",
+                    Callback::from(move |_| match storage::parked() {
+                        Some((file, source)) => state.dispatch(Action::OpenStored { file, source }),
+                        None => state.dispatch(Action::Notify(Notice::error(
+                            "That model is no longer in this browser's storage.",
+                        ))),
+                    }),
+                )
+            }
+            Offer::AdoptShared => {
+                let state = state.clone();
+                (
+                    "Make it my model".to_owned(),
+                    "notice-adopt",
+                    Callback::from(move |_| state.dispatch(Action::AdoptShared)),
+                )
+            }
             Offer::Download { name, text } => (
                 format!("Download it ({name})"),
                 "notice-download",
@@ -396,5 +601,23 @@ fn notice_view(n: &Notice, state: &StateHandle) -> Html {
             <span class="notice-offers">{ for offers }</span>
             <button type="button" class="icon-button" onclick={dismiss} aria-label="Dismiss this message">{ "×" }</button>
         </div>
+    }
+}
+
+/// The model's description for students: its first sentence beside the heading, the rest a
+/// click away.
+fn about(name: Option<&str>, description: Option<&str>) -> Html {
+    let Some(text) = description.map(str::trim).filter(|t| !t.is_empty()) else {
+        return html! {};
+    };
+    let label = format!("About {}", name.unwrap_or("this model"));
+    match text.split_once(". ") {
+        Some((first, rest)) if !rest.trim().is_empty() => html! {
+            <details class="about" id="model-about">
+                <summary aria-label={label}>{ format!("{first}.") }</summary>
+                <p>{ rest.to_owned() }</p>
+            </details>
+        },
+        _ => html! { <p class="about" id="model-about" aria-label={label}>{ text.to_owned() }</p> },
     }
 }

@@ -12,7 +12,7 @@ use super::results::Results;
 use super::telemetry;
 use crate::doc::{Action, Edit, Target};
 use crate::draw::chart::{CURVE_COLOURS, CURVE_DASHES};
-use crate::draw::chart_data::{ChartGeometry, chart_data, phase_deg};
+use crate::draw::chart_data::{ChartGeometry, Comparison, Role, chart_data, phase_deg};
 use crate::draw::format::{sig, with_unit};
 use crate::model::Axis;
 use crate::solver::Quantity;
@@ -44,7 +44,7 @@ pub fn ChartView(props: &Props) -> Html {
     let canvas_ref = use_node_ref();
     let box_ref = use_node_ref();
     let geometry = use_mut_ref(|| None::<ChartGeometry>);
-    let dragging = use_mut_ref(|| false);
+    let dragging = use_mut_ref(|| Drag::Idle);
     let size = use_state(|| (0.0f64, 0.0f64, 1.0f64));
     let r = &props.results;
     let view = &state.view;
@@ -71,14 +71,33 @@ pub fn ChartView(props: &Props) -> Html {
         use_memo((r.key, hidden.clone(), log, cursor.to_bits()), move |_| {
             let analysis = results.analysis.as_ref().as_ref().ok()?;
             let response = results.response.as_ref().as_ref()?;
-            Some(chart_data(
-                response,
-                &results.probes,
-                &hidden,
-                &analysis.modes,
-                log,
-                cursor,
-            ))
+            let mut comparisons = Vec::new();
+            if let Some(b) = results.baseline.as_ref() {
+                comparisons.push(Comparison {
+                    role: Role::Baseline,
+                    response: &b.response,
+                    rows: &b.rows,
+                });
+            }
+            if let Some(p) = results.preview.as_ref() {
+                comparisons.push(Comparison {
+                    role: Role::Preview,
+                    response: &p.response,
+                    rows: &p.rows,
+                });
+            }
+            Some(
+                chart_data(
+                    response,
+                    &results.probes,
+                    &hidden,
+                    &analysis.modes,
+                    log,
+                    cursor,
+                )
+                .with_periodic_loads(&results.model)
+                .with_comparisons(&comparisons, &hidden, None),
+            )
         })
     };
 
@@ -113,27 +132,57 @@ pub fn ChartView(props: &Props) -> Html {
             }
         })
     };
+    // A mouse or pen moves the cursor at once. A finger may be scrolling the page (the canvas
+    // leaves vertical pans to the browser): it moves the cursor when it drags sideways, or taps.
     let on_down = {
         let (set, dragging) = (set_from_x.clone(), dragging.clone());
         Callback::from(move |e: PointerEvent| {
-            *dragging.borrow_mut() = true;
+            let at = [e.offset_x() as f64, e.offset_y() as f64];
+            if e.pointer_type() == "touch" {
+                *dragging.borrow_mut() = Drag::Touch { from: at };
+                return;
+            }
+            *dragging.borrow_mut() = Drag::Moving;
             if let Some(t) = e.target_dyn_into::<web_sys::Element>() {
                 let _ = t.set_pointer_capture(e.pointer_id());
             }
-            set(e.offset_x() as f64);
+            set(at[0]);
         })
     };
     let on_move = {
         let (set, dragging) = (set_from_x.clone(), dragging.clone());
         Callback::from(move |e: PointerEvent| {
-            if *dragging.borrow() {
-                set(e.offset_x() as f64);
+            let at = [e.offset_x() as f64, e.offset_y() as f64];
+            let drag = *dragging.borrow();
+            match drag {
+                Drag::Moving => set(at[0]),
+                Drag::Touch { from } => {
+                    let (dx, dy) = (at[0] - from[0], at[1] - from[1]);
+                    if dx.abs() > 8.0 && dx.abs() > dy.abs() {
+                        *dragging.borrow_mut() = Drag::Moving;
+                        if let Some(t) = e.target_dyn_into::<web_sys::Element>() {
+                            let _ = t.set_pointer_capture(e.pointer_id());
+                        }
+                        set(at[0]);
+                    }
+                }
+                Drag::Idle => {}
             }
         })
     };
     let on_up = {
+        let (set, dragging) = (set_from_x.clone(), dragging.clone());
+        Callback::from(move |e: PointerEvent| {
+            let drag = std::mem::replace(&mut *dragging.borrow_mut(), Drag::Idle);
+            // A tap.
+            if let Drag::Touch { .. } = drag {
+                set(e.offset_x() as f64);
+            }
+        })
+    };
+    let on_cancel = {
         let dragging = dragging.clone();
-        Callback::from(move |_: PointerEvent| *dragging.borrow_mut() = false)
+        Callback::from(move |_: PointerEvent| *dragging.borrow_mut() = Drag::Idle)
     };
     let on_key = {
         let state = state.clone();
@@ -161,6 +210,61 @@ pub fn ChartView(props: &Props) -> Html {
             if let Some(q) = Quantity::parse(&s.value()) {
                 state.dispatch(Action::SetQuantity(q));
             }
+        })
+    };
+    // The chart for slides: a PNG on white at twice the screen's resolution; the response as
+    // CSV with units in the header row.
+    let on_png = {
+        let (data, size) = (data.clone(), *size);
+        Callback::from(move |_| {
+            let (Some(data), Some(document)) = (
+                data.as_ref().as_ref(),
+                web_sys::window().and_then(|w| w.document()),
+            ) else {
+                return;
+            };
+            let Ok(canvas) = document
+                .create_element("canvas")
+                .map(wasm_bindgen::JsCast::unchecked_into::<HtmlCanvasElement>)
+            else {
+                return;
+            };
+            let (w, h) = (size.0.max(320.0), size.1.max(240.0));
+            canvas.set_width((2.0 * w) as u32);
+            canvas.set_height((2.0 * h) as u32);
+            if crate::draw::chart::draw(&canvas, data, 2.0).is_ok()
+                && let Ok(url) = canvas.to_data_url_with_type("image/png")
+            {
+                let _ = super::header::download_url("frequency-response.png", &url);
+            }
+        })
+    };
+    let on_csv = {
+        let r = r.clone();
+        let hidden = view.hidden.clone();
+        Callback::from(move |_| {
+            let Some(response) = r.response.as_ref().as_ref() else {
+                return;
+            };
+            let series: Vec<crate::export::response::Series> = r
+                .probes
+                .iter()
+                .enumerate()
+                .filter(|(k, _)| !hidden.contains(k))
+                .filter_map(|(k, p)| {
+                    Some(crate::export::response::Series {
+                        label: &p.label,
+                        unit: response.quantity.unit(p.axis == Axis::Rz),
+                        values: response.values.get(k)?,
+                    })
+                })
+                .collect();
+            let text = crate::export::response::response_csv(
+                response.quantity,
+                &response.frequencies_hz,
+                &series,
+            );
+            let _ = super::header::download("frequency-response.csv", &text);
         })
     };
     let on_log = {
@@ -214,7 +318,7 @@ pub fn ChartView(props: &Props) -> Html {
                     <span class="readout-label">{ probe.label.clone() }</span>
                 </label>
                 if removable {
-                    <button type="button" class="link-button" onclick={remove} aria-label={format!("Remove output {}", probe.label)}>{ "remove" }</button>
+                    <button type="button" class="link-button probe-remove" onclick={remove} aria-label={format!("Remove output {}", probe.label)}>{ "remove" }</button>
                 }
                 if shown {
                     <span class="readout-value">{ value_at_cursor(probe) }</span>
@@ -242,11 +346,15 @@ pub fn ChartView(props: &Props) -> Html {
                     </select>
                 </label>
                 <label><input type="checkbox" id="log-scale" checked={view.log_scale} onchange={on_log} />{ " log amplitude" }</label>
+                <span class="chart-exports">
+                    <button type="button" class="button" id="export-png" onclick={on_png} title="The chart as a PNG, twice the screen's resolution">{ "PNG" }</button>
+                    <button type="button" class="button" id="export-csv" onclick={on_csv} title="The response as CSV">{ "CSV" }</button>
+                </span>
             </div>
             <div class="chart-box" ref={box_ref}>
                 <canvas ref={canvas_ref} id="chart-canvas" class="chart-canvas" tabindex="0" role="img"
                     aria-label="Frequency response: amplitude and phase against frequency. Drag, or use the arrow keys, to move the excitation frequency."
-                    onpointerdown={on_down} onpointermove={on_move} onpointerup={on_up} onkeydown={on_key} />
+                    onpointerdown={on_down} onpointermove={on_move} onpointerup={on_up} onpointercancel={on_cancel} onkeydown={on_key} />
             </div>
             <div class="chart-side">
                 { readout }
@@ -353,4 +461,14 @@ fn AddOutput() -> Html {
             }
         </form>
     }
+}
+
+/// A pointer on the chart.
+#[derive(Clone, Copy)]
+enum Drag {
+    Idle,
+    /// Moving the cursor.
+    Moving,
+    /// A finger down at `from` (px) that has not yet shown whether it scrolls or drags.
+    Touch { from: [f64; 2] },
 }

@@ -24,6 +24,21 @@ fn menu() -> Vec<(&'static str, String)> {
         .collect()
 }
 
+/// Offers the resource at `url` (a data or object URL) as a download named `name`.
+pub fn download_url(name: &str, url: &str) -> Result<(), JsValue> {
+    let document = web_sys::window()
+        .and_then(|w| w.document())
+        .ok_or("no document")?;
+    let a: web_sys::HtmlAnchorElement = document
+        .create_element("a")?
+        .dyn_into()
+        .map_err(|_| "not an anchor")?;
+    a.set_href(url);
+    a.set_download(name);
+    a.click();
+    Ok(())
+}
+
 /// Offers `text` as a download named `name`.
 pub fn download(name: &str, text: &str) -> Result<(), JsValue> {
     let window = web_sys::window().ok_or("no window")?;
@@ -53,7 +68,8 @@ pub fn file_name(name: &str) -> String {
     let slug: String = name
         .chars()
         .map(|c| {
-            if c.is_alphanumeric() {
+            // ASCII only: a file name for any system (and no Unicode tables in the page).
+            if c.is_ascii_alphanumeric() {
                 c.to_ascii_lowercase()
             } else {
                 '-'
@@ -67,13 +83,21 @@ pub fn file_name(name: &str) -> String {
     format!("{}.json", if slug.is_empty() { "model" } else { &slug })
 }
 
+/// The model menu's value for the kept model (no built-in model's slug has a colon).
+const KEPT: &str = ":kept";
+
 #[component]
 pub fn Header() -> Html {
     let state = use_context::<StateHandle>().expect("state context");
     let entries = use_memo((), |_| menu());
+    // The edited model the student left for another, kept in this browser (read again when
+    // the document changes).
+    let kept = use_memo(state.document, |_| {
+        super::storage::parked().map(|(f, _)| f.name.unwrap_or_else(|| "a model".to_owned()))
+    });
     let selected = match &state.source {
         Source::Builtin(slug) => slug.clone(),
-        Source::File(_) | Source::New => String::new(),
+        Source::File(_) | Source::New | Source::Link => String::new(),
     };
 
     let on_select = {
@@ -81,7 +105,11 @@ pub fn Header() -> Html {
         Callback::from(move |e: Event| {
             let select: HtmlSelectElement = e.target_unchecked_into();
             let slug = select.value();
-            if !slug.is_empty() {
+            if slug == KEPT {
+                if let Some((file, source)) = super::storage::parked() {
+                    state.dispatch(Action::OpenStored { file, source });
+                }
+            } else if !slug.is_empty() {
                 state.dispatch(Action::OpenBuiltin(slug));
             }
         })
@@ -109,6 +137,52 @@ pub fn Header() -> Html {
             });
         })
     };
+    let sharing = use_state(|| false);
+    let on_share = {
+        let sharing = sharing.clone();
+        Callback::from(move |_| {
+            if !*sharing {
+                super::focus_soon("#share-link");
+            }
+            sharing.set(!*sharing)
+        })
+    };
+    let close_share = {
+        let sharing = sharing.clone();
+        Callback::from(move |_| {
+            sharing.set(false);
+            super::focus_soon("#share");
+        })
+    };
+    // M, K and C with the DOF names, for a student to check the numbers in another tool.
+    let export = |python: bool| {
+        let state = state.clone();
+        Callback::from(move |_| {
+            let model = state.model.clone();
+            let name = state
+                .file
+                .name
+                .clone()
+                .unwrap_or_else(|| "model".to_owned());
+            let m = crate::export::matrices::Matrices::new(
+                &name,
+                &crate::solver::Assembly::new(&model),
+            );
+            let stem = file_name(&name);
+            let stem = stem.trim_end_matches(".json");
+            let _ = if python {
+                download(
+                    &format!("{stem}.py"),
+                    &crate::export::matrices::numpy_script(&m),
+                )
+            } else {
+                download(
+                    &format!("{stem}.m"),
+                    &crate::export::matrices::matlab_script(&m),
+                )
+            };
+        })
+    };
     let on_download = {
         let state = state.clone();
         Callback::from(move |_| {
@@ -120,6 +194,12 @@ pub fn Header() -> Html {
         Source::Builtin(_) => String::new(),
         Source::File(name) => format!("from {name}"),
         Source::New => "made here".to_owned(),
+        Source::Link => "from a shared link".to_owned(),
+    };
+    let large_text = {
+        let state = state.clone();
+        let on = state.large_text;
+        Callback::from(move |_| state.dispatch(Action::SetLargeText(!on)))
     };
     let new_model = {
         let state = state.clone();
@@ -127,6 +207,7 @@ pub fn Header() -> Html {
     };
 
     html! {
+        <>
         <header class="top">
             <h1 class="brand">{ "DamperLab" }</h1>
             <div class="model-menu">
@@ -138,14 +219,26 @@ pub fn Header() -> Html {
                     { for entries.iter().map(|(slug, name)| html! {
                         <option value={*slug} selected={selected == *slug}>{ name.clone() }</option>
                     }) }
+                    if let Some(name) = kept.as_ref() {
+                        <option value={KEPT}>{ format!("Your kept model: {name}") }</option>
+                    }
                 </select>
                 <button type="button" class="button" id="new-model" onclick={new_model}
                     title="Start from nothing but ground (undo brings the current model back)">{ "New model" }</button>
                 <label class="button" for="open-file">{ "Open…" }</label>
                 <input id="open-file" class="visually-hidden" type="file" accept=".json,application/json" onchange={on_open} />
                 <button type="button" class="button" onclick={on_download}>{ "Download JSON" }</button>
+                <button type="button" class="button" id="export-numpy" onclick={export(true)} title="M, K and C as a NumPy/SciPy script">{ "NumPy" }</button>
+                <button type="button" class="button" id="export-matlab" onclick={export(false)} title="M, K and C as a MATLAB/Octave script">{ "MATLAB" }</button>
+                <button type="button" class="button" id="share" onclick={on_share} aria-expanded={sharing.to_string()}>{ "Share…" }</button>
                 <span class="source">{ source }</span>
+                <button type="button" class="button large-text-toggle" id="large-text" aria-pressed={state.large_text.to_string()}
+                    onclick={large_text} title="Larger text and thicker lines, for the back of a lecture hall">{ "A+ Large text" }</button>
             </div>
         </header>
+        if *sharing {
+            <super::share::SharePanel on_close={close_share} />
+        }
+        </>
     }
 }
