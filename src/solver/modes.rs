@@ -94,7 +94,8 @@ pub struct Modes {
     pub damping: Vec<ModeDamping>,
     /// Whether the damping is proportional (no dashpots), so that the modes decouple.
     pub proportional: bool,
-    damping_exact: bool,
+    /// See [`Modes::damping_is_exact`] (the solver's own, so that only it decides).
+    pub(super) damping_exact: bool,
 }
 
 impl Modes {
