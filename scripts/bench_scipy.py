@@ -111,9 +111,19 @@ def main():
         reference = direct(m, m["omega"][picks])
         row = {"file": path, "dofs": len(m["K"]), "numpy": np.__version__, "scipy": scipy.__version__}
         if m["dashpots"]:
-            for name, route in [("direct", direct), ("state_space", state_space_modal)]:
+            routes = {"direct": direct, "state_space": state_space_modal}
+            once = {}
+            for name, route in routes.items():
                 assert close(route(m)[:, picks], reference), f"{path}: {name} disagrees"
-                row[name + "_ms"], row[name + "_cpu_ms"] = median_ms(lambda: route(m))
+                t = time.perf_counter()
+                route(m)
+                once[name] = time.perf_counter() - t
+            for name, route in routes.items():
+                if once[name] > 3 * min(once.values()) and once[name] > 0.1:
+                    # Clearly the slower one: one timed call says so, repeats would take minutes.
+                    row[name + "_ms"] = row[name + "_cpu_ms"] = once[name] * 1e3
+                else:
+                    row[name + "_ms"], row[name + "_cpu_ms"] = median_ms(lambda: route(m))
             best = min(["direct", "state_space"], key=lambda k: row[k + "_ms"])
             row["method"] = best
             row["ms"], row["cpu_ms"] = row[best + "_ms"], row[best + "_cpu_ms"]
