@@ -1,4 +1,6 @@
 //! The web app's entry point (built by Trunk for wasm32); the app itself is `damperlab::ui`.
+//! The same module runs in the page's analysis worker (`www/worker.js`), where there is no
+//! window: there `main` does nothing and the worker calls `analyse_model`.
 #[cfg(not(target_arch = "wasm32"))]
 fn main() {
     eprintln!("the DamperLab page runs in a browser: build it with `trunk build` (see README)");
@@ -7,5 +9,15 @@ fn main() {
 
 #[cfg(target_arch = "wasm32")]
 fn main() {
-    damperlab::ui::start();
+    if web_sys::window().is_some() {
+        damperlab::ui::start();
+    }
+}
+
+/// The worker's analysis of a model (format-v1 JSON) for the response quantity `quantity`
+/// (0 displacement, 1 velocity, 2 acceleration): see `damperlab::ui::worker::analyse`.
+#[cfg(target_arch = "wasm32")]
+#[wasm_bindgen::prelude::wasm_bindgen]
+pub fn analyse_model(model: &str, quantity: u32) -> Result<Vec<f64>, wasm_bindgen::JsError> {
+    damperlab::ui::worker::analyse(model, quantity).map_err(|e| wasm_bindgen::JsError::new(&e))
 }

@@ -21,7 +21,7 @@ use super::modes_table::ModesTable;
 use super::properties::Properties;
 use super::results::{Refined, Results, ResultsKey, compare, compute, refine};
 use super::toolbar::Toolbar;
-use super::{share, storage, telemetry};
+use super::{share, storage, telemetry, worker};
 use crate::doc::{Action, DesignTarget, Notice, Offer, Source, autosave};
 use crate::draw::design::plan;
 use crate::solver::{Harmonic, Method};
@@ -79,7 +79,17 @@ pub fn App() -> Html {
     // browser is free: in this frame's animation callbacks if they are still to come, else in
     // the next task. Edits that arrive meanwhile join the batch (the newest document wins), so
     // a pointer move never waits for the solver and the results follow within the frame.
-    let computed = use_state(|| Rc::new(compute(&state, telemetry::now, Vec::new())));
+    // A model too large for a frame is analysed in a worker (see `worker`), and while it is
+    // dragged, only when the drag ends.
+    let computed = use_state(|| {
+        Rc::new(if worker::too_large(&state.model) {
+            worker::placeholder(&state)
+        } else {
+            compute(&state, telemetry::now, Vec::new())
+        })
+    });
+    let analyser = use_memo((), |_| Rc::new(worker::Analyser::default()));
+    let analysing = use_state(|| false);
     let pending = use_mut_ref(|| None::<AnimationFrame>);
     let due = use_mut_ref(|| false);
     {
@@ -89,7 +99,10 @@ pub fn App() -> Html {
             due.clone(),
             latest.clone(),
         );
-        use_effect_with((revision, quantity), move |&(revision, quantity)| {
+        let (analyser, analysing) = ((*analyser).clone(), analysing.clone());
+        // A drag's end matters too: a large model is analysed then.
+        let key = (revision, quantity, state.gesture.is_some());
+        use_effect_with(key, move |&(revision, quantity, _)| {
             let stale = computed.revision != revision || computed.quantity != quantity;
             if stale && !*due.borrow() {
                 *due.borrow_mut() = true;
@@ -100,11 +113,18 @@ pub fn App() -> Html {
                             return;
                         }
                         let s = latest.borrow().clone();
-                        computed.set(Rc::new(compute(
-                            &s,
-                            telemetry::now,
-                            telemetry::take_inputs(),
-                        )));
+                        if s.gesture.is_some() && worker::too_large(&s.model) {
+                            return;
+                        }
+                        let (computed, done) = (computed.clone(), analysing.clone());
+                        let inputs = telemetry::take_inputs();
+                        let in_worker = worker::schedule(&analyser, s, inputs, move |c| {
+                            done.set(false);
+                            computed.set(Rc::new(c));
+                        });
+                        if in_worker {
+                            analysing.set(true);
+                        }
                     })
                 };
                 let by_frame = run.clone();
@@ -444,7 +464,10 @@ pub fn App() -> Html {
             </div>
         }
     });
-    let failure = results.analysis.as_ref().as_ref().err().map(|e| {
+    let deferred =
+        state.gesture.is_some() && computed.revision != revision && worker::too_large(&state.model);
+    let status = worker::status_view(*analysing, deferred, &state.model);
+    let failure = results.analysis.as_ref().as_ref().err().filter(|_| !*analysing).map(|e| {
         html! { <div class="notice" role="alert"><span>{ format!("This model cannot be analysed: {e}") }</span></div> }
     });
 
@@ -478,6 +501,7 @@ pub fn App() -> Html {
                 <Header />
                 { for notice }
                 { for failure }
+                { status }
                 <main class="layout">
                     <section class="panel panel-model" aria-labelledby="model-heading">
                         <div class="model-head">

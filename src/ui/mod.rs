@@ -20,6 +20,7 @@ mod share;
 mod storage;
 mod telemetry;
 mod toolbar;
+pub mod worker;
 
 use std::rc::Rc;
 

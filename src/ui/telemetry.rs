@@ -131,3 +131,17 @@ pub fn damped_modes(ms: f64) {
     set(&o, "lastDampedModesMs", ms);
     count(&o, "dampedModes");
 }
+
+/// Counts analyses in the worker superseded by a newer edit (`workerSuperseded`).
+pub fn superseded() {
+    let Some(o) = store() else { return };
+    count(&o, "workerSuperseded");
+}
+
+/// Records an analysis in the worker: its time from request to results (ms), in
+/// `workerAnalyses`.
+pub fn worker_analysis(ms: f64) {
+    let Some(o) = store() else { return };
+    set(&o, "lastWorkerMs", ms);
+    count(&o, "workerAnalyses");
+}

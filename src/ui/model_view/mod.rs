@@ -47,7 +47,11 @@ fn schedule(
         {
             let mut p = painter.borrow_mut();
             p.phase = std::f64::consts::TAU * ((t - start) / 1000.0 / CYCLE_S).fract();
-            p.paint();
+            // Nothing moves (no results for this model yet, as while a large model is being
+            // analysed): the picture the last render painted stands, and the page stays idle.
+            if !p.motion.is_empty() {
+                p.paint();
+            }
         }
         telemetry::frame_drawn();
         schedule(painter, next, start);
@@ -155,7 +159,7 @@ pub fn ModelView(props: &Props) -> Html {
                 p.fit();
             }
             let view = &s.view;
-            if !view.playing {
+            if !view.playing || p.motion.is_empty() {
                 p.paint();
             }
         });

@@ -1,0 +1,129 @@
+// Large models in the browser: analysed in the page's worker while the page keeps answering
+// input, superseded by a newer edit, deferred while dragged, and with the command line's
+// results. Prints the measured input delays (figures, medians; the assertion is the 100 ms
+// goal of issue 8).
+import { test, before, after } from "node:test";
+import assert from "node:assert/strict";
+import { execFileSync } from "node:child_process";
+import { ROOT, serve, browser, open, mouseDrag, tableFrequencies, cli, sig4 } from "./harness.mjs";
+import { mkdtempSync, writeFileSync } from "node:fs";
+import { join } from "node:path";
+import { tmpdir } from "node:os";
+
+const median = (xs) => { const s = [...xs].sort((a, b) => a - b); return s[Math.floor(s.length / 2)]; };
+
+function chain(bodies, dashpots) {
+  const args = ["example-chain", String(bodies), ...(dashpots ? ["--dashpots"] : [])];
+  const bin = process.env.DAMPERLAB_CLI;
+  return bin ? execFileSync(bin, args) : execFileSync("cargo", ["run", "--quiet", "--bin", "damperlab", "--", ...args], { cwd: ROOT });
+}
+
+let server;
+let context;
+before(async () => {
+  server = await serve();
+  context = await browser();
+});
+after(async () => {
+  await context?.close();
+  await server?.close();
+});
+
+/// Input delay: from the key event's creation to its handler (the main thread's queueing
+/// delay, as First Input Delay measures it), and the longest tasks the page ran meanwhile.
+async function recordInput(page) {
+  await page.evaluate(() => {
+    window.__delays = [];
+    window.__longTasks = [];
+    window.addEventListener("keydown", (e) => window.__delays.push(performance.now() - e.timeStamp), true);
+    new PerformanceObserver((list) => {
+      for (const e of list.getEntries()) window.__longTasks.push(e.duration);
+    }).observe({ type: "longtask" });
+  });
+}
+
+async function pressKeys(page, count) {
+  const roundTrips = [];
+  for (let k = 0; k < count; k++) {
+    await page.keyboard.press("Shift");
+    const t = performance.now();
+    await page.evaluate(() => 0);
+    roundTrips.push(performance.now() - t);
+    await page.waitForTimeout(150);
+  }
+  return roundTrips;
+}
+
+test("the 500-body chain: analysed in the worker, input answered meanwhile, a newer edit supersedes", async () => {
+  const { page, errors } = await open(context, server.url);
+  await recordInput(page);
+  await page.setInputFiles("#open-file", { name: "chain-500.json", mimeType: "application/json", buffer: chain(500, false) });
+  await page.waitForSelector("#analysing", { timeout: 30000 });
+  const roundTrips = await pressKeys(page, 9);
+  assert.equal(await page.evaluate(() => window.__damperlab.workerAnalyses || 0), 0, "the analysis took under 2 s?");
+
+  // The newer edit: the first spring's first number.
+  await page.click("#part-spring0");
+  const field = page.locator("#inspector .field input.number").first();
+  const base = Number(await field.inputValue());
+  await field.fill(String(base * 1.5));
+  await field.press("Enter");
+  await page.waitForFunction(() => (window.__damperlab.workerSuperseded || 0) >= 1, null, { timeout: 10000 });
+  assert.ok(await page.isVisible("#analysing"), "no sign of the newer analysis");
+  // The keys that follow measure the page while the analysis runs, not behind the edit's own
+  // rendering of a 500-body model.
+  await page.locator("#model-canvas").focus();
+  await page.waitForTimeout(500);
+  roundTrips.push(...(await pressKeys(page, 9)));
+
+  const delays = await page.evaluate(() => window.__delays);
+  const longest = await page.evaluate(() => Math.max(0, ...window.__longTasks));
+  console.log(`500-body chain (1500 DOF) in the worker: input delay median ${median(delays).toFixed(1)} ms, max ${Math.max(...delays).toFixed(1)} ms over ${delays.length} keys; round trip to the page median ${median(roundTrips).toFixed(1)} ms; longest task meanwhile ${longest.toFixed(0)} ms`);
+  assert.ok(delays.length >= 18, `only ${delays.length} key events arrived`);
+  assert.ok(median(delays) < 100, `input delay median ${median(delays)} ms`);
+  assert.ok(Math.max(...delays) < 100, `input delay max ${Math.max(...delays)} ms`);
+
+  // The results come, of the newest model only: one analysis delivered, 1500 modes.
+  await page.waitForSelector("#analysing", { state: "detached", timeout: 900000 });
+  const ms = await page.evaluate(() => window.__damperlab.lastWorkerMs);
+  console.log(`500-body chain: the worker's analysis took ${(ms / 1000).toFixed(1)} s`);
+  assert.equal(await page.evaluate(() => window.__damperlab.workerAnalyses), 1);
+  assert.equal(await page.$$eval("#modes-table tbody tr", (r) => r.length), 1500);
+  const edited = JSON.parse(await page.evaluate(() => window.__damperlab.model()));
+  assert.ok(Object.values(edited.springs[0]).flat().includes(base * 1.5), "the edit is not in the model");
+  // Then the mode animates: how fast the page paints 500 bodies.
+  const frames = await page.evaluate(async () => {
+    const before = window.__damperlab.frames || 0;
+    await new Promise((r) => setTimeout(r, 2000));
+    return (window.__damperlab.frames || 0) - before;
+  });
+  console.log(`500-body chain: then the mode animates at ${(frames / 2).toFixed(1)} frames/s`);
+  assert.deepEqual(errors, []);
+});
+
+test("above the live limit: the worker's modes are the command line's; a drag is analysed when it ends", async () => {
+  const { page, errors } = await open(context, server.url);
+  await page.setInputFiles("#open-file", { name: "chain-40.json", mimeType: "application/json", buffer: chain(40, true) });
+  await page.waitForFunction(() => (window.__damperlab.workerAnalyses || 0) >= 1, null, { timeout: 120000 });
+  await page.waitForSelector("#analysing", { state: "detached", timeout: 120000 });
+  const dir = mkdtempSync(join(tmpdir(), "damperlab-worker-"));
+  const file = join(dir, "chain-40.json");
+  writeFileSync(file, await page.evaluate(() => window.__damperlab.model()));
+  const expected = cli("modes", file, "--json").modes.map((m) => sig4(m.frequency_hz));
+  assert.equal(expected.length, 120);
+  assert.deepEqual(await tableFrequencies(page), expected);
+
+  // Dragging a body: the page says it analyses when the drag ends, then does.
+  const before = await page.evaluate(() => window.__damperlab.workerAnalyses);
+  await mouseDrag(page, [14 * 0.4, 0.0], [14 * 0.4 + 0.3, 0.2], { up: false });
+  await page.waitForSelector("#analysis-deferred", { timeout: 5000 });
+  assert.equal(await page.evaluate(() => window.__damperlab.workerAnalyses), before, "analysed during the drag");
+  await page.mouse.up();
+  await page.waitForFunction((b) => window.__damperlab.workerAnalyses > b, before, { timeout: 120000 });
+  assert.equal(await page.$$("#analysis-deferred").then((x) => x.length), 0);
+  writeFileSync(file, await page.evaluate(() => window.__damperlab.model()));
+  const moved = cli("modes", file, "--json").modes.map((m) => sig4(m.frequency_hz));
+  assert.notDeepEqual(moved, expected, "the drag changed nothing");
+  assert.deepEqual(await tableFrequencies(page), moved);
+  assert.deepEqual(errors, []);
+});
