@@ -127,3 +127,34 @@ test("above the live limit: the worker's modes are the command line's; a drag is
   assert.deepEqual(await tableFrequencies(page), moved);
   assert.deepEqual(errors, []);
 });
+
+test("offline after the first visit, the worker still analyses (the service worker caches it)", async () => {
+  const ctx = await browser();
+  try {
+    const { page, errors } = await open(ctx, server.url);
+    await page.evaluate(async () => { await navigator.serviceWorker.ready; });
+    await page.reload();
+    await page.waitForFunction(() => navigator.serviceWorker.controller !== null, null, { timeout: 10000 });
+    await page.waitForSelector("#modes-table tbody tr");
+    // The release's cache holds the worker's script beside the module it loads.
+    const cached = await page.evaluate(async () => {
+      const names = [];
+      for (const key of await caches.keys()) {
+        for (const r of await (await caches.open(key)).keys()) names.push(new URL(r.url).pathname.split("/").pop());
+      }
+      return names;
+    });
+    assert.ok(cached.includes("worker.js"), `cached: ${cached}`);
+    assert.ok(cached.some((n) => n.endsWith("_bg.wasm")), `cached: ${cached}`);
+    await ctx.setOffline(true);
+    await page.reload();
+    await page.waitForSelector("#modes-table tbody tr", { timeout: 10000 });
+    await page.setInputFiles("#open-file", { name: "chain-40.json", mimeType: "application/json", buffer: chain(40, true) });
+    await page.waitForFunction(() => (window.__damperlab.workerAnalyses || 0) >= 1, null, { timeout: 120000 });
+    assert.equal(await page.$$eval("#modes-table tbody tr", (r) => r.length), 120);
+    assert.deepEqual(errors.filter((e) => !/ERR_INTERNET_DISCONNECTED/.test(e)), []);
+  } finally {
+    await ctx.setOffline(false);
+    await ctx.close();
+  }
+});
