@@ -48,6 +48,14 @@ pub(super) fn run(args: &MatricesArgs) -> Result<String, Failure> {
     }
 }
 
+/// The generalized harmonic forces `F(ω) = constant + ω² per_omega2` as `[re, im]` pairs.
+fn harmonic_loads_json(f: &solver::Excitation) -> Value {
+    let pairs = |v: &nalgebra::DVector<crate::model::C64>| -> Vec<[f64; 2]> {
+        v.iter().map(|c| [c.re, c.im]).collect()
+    };
+    json!({"constant": pairs(&f.constant), "per_omega2": pairs(&f.per_omega2)})
+}
+
 /// The tables of M, A, G, K, A_d and C, or all of them as JSON.
 fn text_or_json(model: &Model, asm: &solver::Assembly, json: bool) -> String {
     let dofs = asm.dofs.names();
@@ -81,7 +89,9 @@ fn text_or_json(model: &Model, asm: &solver::Assembly, json: bool) -> String {
             "G_d": g_d.iter().copied().collect::<Vec<f64>>(),
             "C": mat(&asm.damping),
             "rayleigh": {"alpha": asm.alpha, "beta": asm.beta},
-            "convention": "K = Aᵀ diag(G) A; C = αM + βK + A_dᵀ diag(G_d) A_d; three rows per link (its x, y and rotation)",
+            "F": harmonic_loads_json(&asm.harmonic_forces(model)),
+            "frequencies_hz": solver::base_grid(&model.sweep),
+            "convention": "K = Aᵀ diag(G) A; C = αM + βK + A_dᵀ diag(G_d) A_d; three rows per link (its x, y and rotation); F(ω) = constant + ω² per_omega2, entries [re, im]",
         }));
     }
     let mut text = String::new();

@@ -74,7 +74,7 @@ impl OutputSolver<'_> {
     fn amplitudes(&self, frequencies_hz: &[f64]) -> Vec<Option<f64>> {
         let response = self.harmonic.sweep(
             &self.excitation,
-            &self.rows,
+            Some(&self.rows),
             frequencies_hz,
             Quantity::Displacement,
         );

@@ -22,6 +22,7 @@ pub mod periodic;
 pub mod runup;
 pub mod statespace;
 pub mod sweep;
+pub mod transfer;
 
 pub use assemble::{Assembly, Dof, DofMap, Excitation};
 pub use damper::{
@@ -108,14 +109,6 @@ impl Analysis {
     ) -> Response {
         let excitation = self.assembly.harmonic_forces(model);
         let solver = Harmonic::new(&self.assembly, &self.modes, method);
-        let identity;
-        let rows = match rows {
-            Some(r) => r,
-            None => {
-                identity = nalgebra::DMatrix::identity(self.assembly.len(), self.assembly.len());
-                &identity
-            }
-        };
         solver.sweep(&excitation, rows, frequencies_hz, quantity)
     }
 }

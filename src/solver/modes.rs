@@ -94,7 +94,8 @@ pub struct Modes {
     pub damping: Vec<ModeDamping>,
     /// Whether the damping is proportional (no dashpots), so that the modes decouple.
     pub proportional: bool,
-    damping_exact: bool,
+    /// See [`Modes::damping_is_exact`] (the solver's own, so that only it decides).
+    pub(super) damping_exact: bool,
 }
 
 impl Modes {
@@ -225,26 +226,27 @@ impl Modes {
 /// `Σ_links Σ_r g_r (a_r · φ_i)²` for every mode i: the diagonal of `Φᵀ AᵀGA Φ`, summed link by
 /// link so that a stiff link does not swamp the others' share in rounding.
 fn link_energies(links: &[LinkRows], shapes: &DMatrix<f64>) -> Vec<f64> {
-    let n = shapes.ncols();
-    let mut energy = vec![0.0; n];
-    for link in links {
-        for r in 0..3 {
-            let g = link.values[r];
-            if g == 0.0 {
-                continue;
+    // Mode by mode, so that each shape is read down its column.
+    (0..shapes.ncols())
+        .map(|i| {
+            let phi = shapes.column(i);
+            let mut e = 0.0;
+            for link in links {
+                for r in 0..3 {
+                    let g = link.values[r];
+                    if g == 0.0 {
+                        continue;
+                    }
+                    let mut d = 0.0;
+                    for (&k, a) in link.dofs.iter().zip(&link.rows[r]) {
+                        d += a * phi[k];
+                    }
+                    e += g * d * d;
+                }
             }
-            for (i, e) in energy.iter_mut().enumerate() {
-                let d: f64 = link
-                    .dofs
-                    .iter()
-                    .zip(&link.rows[r])
-                    .map(|(&k, a)| a * shapes[(k, i)])
-                    .sum();
-                *e += g * d * d;
-            }
-        }
-    }
-    energy
+            e
+        })
+        .collect()
 }
 
 /// The eigenvalues ω² (ascending, the rigid-body ones first and set to 0), the mass-normalised
@@ -266,11 +268,9 @@ fn natural_modes(asm: &Assembly) -> Result<(Vec<f64>, DMatrix<f64>, usize), Solv
             h[(j, i)] = v;
         }
     }
-    let eigen = SymmetricEigen::try_new(h, f64::EPSILON, 100 * n.max(10)).ok_or(
-        SolveError::NoConvergence {
-            what: "the natural frequencies",
-        },
-    )?;
+    let eigen = symmetric_eigen(h).ok_or(SolveError::NoConvergence {
+        what: "the natural frequencies",
+    })?;
     let mut order: Vec<usize> = (0..n).collect();
     crate::sort::by_key(&mut order, |&a| eigen.eigenvalues[a]);
     let lambda_max = eigen.eigenvalues.iter().fold(0.0f64, |m, &l| m.max(l));
@@ -326,6 +326,30 @@ fn natural_modes(asm: &Assembly) -> Result<(Vec<f64>, DMatrix<f64>, usize), Solv
         return Ok((lambda, shapes, r));
     }
     graded_modes(asm, null)
+}
+
+/// The eigenvalues and orthonormal eigenvectors (columns) of the symmetric `h`, or `None` if
+/// the iteration does not converge. Natively by faer (blocked Householder tridiagonalisation
+/// and divide and conquer: two to three times nalgebra's speed for a few hundred DOFs); in
+/// the page by nalgebra's tridiagonal QR, which the page already contains (faer would add to
+/// its size, for models whose analysis a worker runs anyway).
+#[cfg(not(target_arch = "wasm32"))]
+fn symmetric_eigen(h: DMatrix<f64>) -> Option<SymmetricEigen<f64, nalgebra::Dyn>> {
+    let n = h.nrows();
+    let evd = faer::MatRef::from_column_major_slice(h.as_slice(), n, n)
+        .self_adjoint_eigen(faer::Side::Lower)
+        .ok()?;
+    let (values, vectors) = (evd.S().column_vector(), evd.U());
+    Some(SymmetricEigen {
+        eigenvalues: DVector::from_fn(n, |i, _| values[i]),
+        eigenvectors: DMatrix::from_fn(n, n, |i, j| vectors[(i, j)]),
+    })
+}
+
+#[cfg(target_arch = "wasm32")]
+fn symmetric_eigen(h: DMatrix<f64>) -> Option<SymmetricEigen<f64, nalgebra::Dyn>> {
+    let n = h.nrows();
+    SymmetricEigen::try_new(h, f64::EPSILON, 100 * n.max(10))
 }
 
 /// An M-orthonormal basis of the rigid-body motions `null` (columns): Gram–Schmidt in the M

@@ -21,6 +21,7 @@ mod storage;
 mod sweep;
 mod telemetry;
 mod toolbar;
+pub mod worker;
 
 use std::rc::Rc;
 
