@@ -18,6 +18,7 @@ pub fn draw_runup(
     envelope: &[(f64, f64)],
     unit: &str,
     dpr: f64,
+    legibility: super::canvas::Legibility,
 ) -> Result<(), String> {
     let backend =
         CanvasBackend::with_canvas_object(canvas.clone()).ok_or("the canvas has no 2-D context")?;
@@ -27,7 +28,7 @@ pub fn draw_runup(
     let font = |size: f64| {
         FontDesc::new(
             FontFamily::Name("system-ui, sans-serif"),
-            size * dpr,
+            size * legibility.text_px / 12.8 * dpr,
             FontStyle::Normal,
         )
     };

@@ -218,13 +218,9 @@ pub fn SweepPanel(props: &Props) -> Html {
             .collect(),
             _ => current("this model").into_iter().collect(),
         };
-    // Rotations in milliradians, as small as they are.
+    // In SI units with a prefix: `with_unit` writes a rotation in mrad or µrad itself.
     let cell = |v: Option<C64>, rotation: bool| match v {
-        Some(x) if rotation => with_unit(
-            1e3 * (x * quantity.factor(omega)).norm(),
-            &format!("m{}", quantity.unit(true)),
-        ),
-        Some(x) => with_unit((x * quantity.factor(omega)).norm(), quantity.unit(false)),
+        Some(x) => with_unit((x * quantity.factor(omega)).norm(), quantity.unit(rotation)),
         None => "unbounded".to_owned(),
     };
     let readout = html! {
@@ -316,23 +312,44 @@ pub fn SweepPanel(props: &Props) -> Html {
 
     // Draw the finished run-up.
     let canvas_ref = use_node_ref();
+    // Redrawn when the canvas is resized (a rotated phone, a narrower window) and with the
+    // page's text size.
+    let size = use_state(|| (0.0f64, 0.0f64, 1.0f64));
+    {
+        let (canvas_ref, size) = (canvas_ref.clone(), size.clone());
+        use_effect_with(shown.is_some(), move |_| {
+            super::observe_size(
+                canvas_ref.cast::<web_sys::HtmlElement>(),
+                move |w, h, dpr| {
+                    if (w, h, dpr) != *size {
+                        size.set((w, h, dpr));
+                    }
+                },
+            )
+        });
+    }
     {
         let canvas_ref = canvas_ref.clone();
-        use_effect_with((*shown).clone(), move |shown| {
-            if let (Some(s), Some(canvas)) = (shown, canvas_ref.cast::<HtmlCanvasElement>()) {
-                let dpr = web_sys::window().map_or(1.0, |w| w.device_pixel_ratio());
-                let w = f64::from(canvas.client_width().max(300));
-                canvas.set_width((w * dpr) as u32);
-                canvas.set_height((220.0 * dpr) as u32);
-                let _ = crate::draw::runup_chart::draw_runup(
-                    &canvas,
-                    &s.steady,
-                    &s.envelope,
-                    s.unit,
-                    dpr,
-                );
-            }
-        });
+        use_effect_with(
+            ((*shown).clone(), *size, state.large_text),
+            move |(shown, (w, _, dpr), large)| {
+                if let (Some(s), Some(canvas)) = (shown, canvas_ref.cast::<HtmlCanvasElement>()) {
+                    let w = w.max(300.0);
+                    canvas.set_width((w * dpr) as u32);
+                    canvas.set_height((220.0 * dpr) as u32);
+                    let legibility =
+                        crate::draw::canvas::Legibility::new(super::page_font_px(*large), *large);
+                    let _ = crate::draw::runup_chart::draw_runup(
+                        &canvas,
+                        &s.steady,
+                        &s.envelope,
+                        s.unit,
+                        *dpr,
+                        legibility,
+                    );
+                }
+            },
+        );
     }
     let fresh = shown.as_ref().filter(|s| s.revision == r.key.revision);
     let summary = fresh.map(|s| {
