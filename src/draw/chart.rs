@@ -38,15 +38,7 @@ pub fn draw(
     let px = |v: f64| (v * dpr).round() as i32;
     let line = |v: f64| ((v * legibility.line * dpr).round() as u32).max(1);
     let text_px = legibility.text_px;
-    // The family named, not parsed from a string: plotters lower-cases a family string,
-    // which links Unicode's case tables (17 KB) into the page.
-    let font = |size: f64| {
-        FontDesc::new(
-            FontFamily::Name("system-ui, sans-serif"),
-            size * dpr,
-            FontStyle::Normal,
-        )
-    };
+    let font = |size: f64| font_px(size, dpr);
     let (tick, caption) = (font(text_px), font(1.05 * text_px));
     // Room for the amplitude ticks ("127.8 µm").
     let y_area = px(4.4 * text_px + 8.0);
@@ -333,6 +325,23 @@ pub fn draw(
         x_px: (x_range.start as f64 / dpr, x_range.end as f64 / dpr),
         f_range: data.f_range,
     })
+}
+
+/// The charts' font at `size` CSS px on a canvas of `dpr` device pixels per CSS pixel. The
+/// family is named, not parsed from a string: plotters lower-cases a family string, which
+/// links Unicode's case tables (17 KB) into the page.
+pub(crate) fn font_px(size: f64, dpr: f64) -> FontDesc<'static> {
+    FontDesc::new(
+        FontFamily::Name("system-ui, sans-serif"),
+        size * dpr,
+        FontStyle::Normal,
+    )
+}
+
+/// A size given for the page's ordinary 12.8 px text, scaled with the page's text (and large
+/// text), for the smaller charts laid out at fixed sizes.
+pub(crate) fn scaled(size: f64, legibility: Legibility) -> f64 {
+    size * legibility.text_px / 12.8
 }
 
 type Cartesian<'a> = ChartContext<

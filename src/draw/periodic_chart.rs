@@ -50,7 +50,7 @@ pub fn draw_harmonics(
 ) -> Result<(), String> {
     let root = area(canvas)?;
     let px = |v: f64| (v * dpr).round() as i32;
-    let font = |size: f64| font_of(size, dpr, legibility);
+    let font = |size: f64| super::chart::font_px(super::chart::scaled(size, legibility), dpr);
     let present: Vec<usize> = (0..3)
         .filter(|&c| bars.iter().any(|b| b.force[c].amplitude > 0.0))
         .collect();
@@ -166,7 +166,7 @@ pub fn draw_period(
     let total = period.total.as_ref().ok_or("the response is unbounded")?;
     let root = area(canvas)?;
     let px = |v: f64| (v * dpr).round() as i32;
-    let font = |size: f64| font_of(size, dpr, legibility);
+    let font = |size: f64| super::chart::font_px(super::chart::scaled(size, legibility), dpr);
     let ms: Vec<f64> = period.times.iter().map(|t| t * 1e3).collect();
     let (t0, t1) = (
         ms.first().copied().unwrap_or(0.0),
@@ -228,15 +228,4 @@ pub fn draw_period(
         .draw_series(LineSeries::new(points, thin(INK.to_rgba(), 2.5)))
         .map_err(|e| e.to_string())?;
     root.present().map_err(|e| e.to_string())
-}
-
-/// The charts' font at `size` px of the page's ordinary 12.8 px text, scaled with the page's
-/// text (and large text). The family is named, not parsed from a string: plotters lower-cases
-/// a family string, which links Unicode's case tables into the page.
-fn font_of(size: f64, dpr: f64, legibility: Legibility) -> FontDesc<'static> {
-    FontDesc::new(
-        FontFamily::Name("system-ui, sans-serif"),
-        size * legibility.text_px / 12.8 * dpr,
-        FontStyle::Normal,
-    )
 }

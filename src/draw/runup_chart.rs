@@ -25,13 +25,7 @@ pub fn draw_runup(
     let root = backend.into_drawing_area();
     root.fill(&WHITE).map_err(|e| e.to_string())?;
     let px = |v: f64| (v * dpr).round() as i32;
-    let font = |size: f64| {
-        FontDesc::new(
-            FontFamily::Name("system-ui, sans-serif"),
-            size * legibility.text_px / 12.8 * dpr,
-            FontStyle::Normal,
-        )
-    };
+    let font = |size: f64| super::chart::font_px(super::chart::scaled(size, legibility), dpr);
     let all = || steady.iter().chain(envelope);
     let (f0, f1) = all().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| {
         (a.min(p.0), b.max(p.0))
