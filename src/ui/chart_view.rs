@@ -383,25 +383,27 @@ pub fn ChartView(props: &Props) -> Html {
     // The legend, with each output's read-out at the cursor: exact, from the solve at that
     // frequency, not interpolated between samples.
     let analysis = r.analysis.as_ref().as_ref().ok();
-    let value_at_cursor = |probe: &crate::model::Probe| -> String {
-        match (analysis, r.forced.as_ref()) {
-            (Some(a), Some(s)) => {
-                let row = a.assembly.dofs.probe_row(&r.model.bodies, probe);
-                let w = r.excitation_hz * std::f64::consts::TAU;
-                match s.output(&row, &a.modes) {
-                    Some(x) => {
-                        let y = x * view.quantity.factor(w);
-                        let unit = view.quantity.unit(probe.axis == Axis::Rz);
-                        format!(
-                            "{}, phase {}°",
-                            with_unit(y.norm(), unit),
-                            sig(phase_deg(y), 3)
-                        )
-                    }
-                    None => "resonance: unbounded, no damping acts".to_owned(),
-                }
+    // An output's amplitude and phase (°) at the cursor, from the solve at that frequency.
+    let reading_at_cursor = |probe: &crate::model::Probe| -> Reading {
+        let (Some(a), Some(s)) = (analysis, r.forced.as_ref()) else {
+            return Reading::Unknown;
+        };
+        let row = a.assembly.dofs.probe_row(&r.model.bodies, probe);
+        let w = r.excitation_hz * std::f64::consts::TAU;
+        match s.output(&row, &a.modes) {
+            Some(x) => {
+                let y = x * view.quantity.factor(w);
+                let unit = view.quantity.unit(probe.axis == Axis::Rz);
+                Reading::Value(with_unit(y.norm(), unit), sig(phase_deg(y), 3))
             }
-            _ => "—".to_owned(),
+            None => Reading::Unbounded,
+        }
+    };
+    let value_at_cursor = |probe: &crate::model::Probe| -> String {
+        match reading_at_cursor(probe) {
+            Reading::Value(amplitude, phase) => format!("{amplitude}, phase {phase}°"),
+            Reading::Unbounded => "resonance: unbounded, no damping acts".to_owned(),
+            Reading::Unknown => "—".to_owned(),
         }
     };
     let legend = r.probes.iter().enumerate().map(|(k, probe)| {
@@ -446,8 +448,11 @@ pub fn ChartView(props: &Props) -> Html {
         .find(|(k, _)| !view.hidden.contains(k));
     let valuetext = match first_shown {
         Some((_, p)) => {
-            let value = value_at_cursor(p);
-            let amplitude = value.split(',').next().unwrap_or_default();
+            let amplitude = match reading_at_cursor(p) {
+                Reading::Value(amplitude, _) => amplitude,
+                Reading::Unbounded => "resonance: unbounded".to_owned(),
+                Reading::Unknown => "—".to_owned(),
+            };
             format!(
                 "{} Hz, {} {amplitude}",
                 sig(r.excitation_hz, 4),
@@ -639,6 +644,16 @@ fn band(r: &Results) -> Option<(f64, f64)> {
         .ok()?
         .as_ref()?;
     Some((b.low_hz(), b.high_hz()))
+}
+
+/// An output's read-out at the cursor.
+enum Reading {
+    /// Not analysed (yet).
+    Unknown,
+    /// An undamped resonance.
+    Unbounded,
+    /// Amplitude with its unit, and phase in degrees.
+    Value(String, String),
 }
 
 /// A pointer on the chart.
