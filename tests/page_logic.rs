@@ -917,11 +917,11 @@ fn a_natural_frequency_without_a_peak_is_explained() {
 fn a_mount_off_its_body_is_pointed_out() {
     use damperlab::draw::advice::{detached_mounts, detached_note};
     for entry in damperlab::catalog::MODELS {
-        let (file, _) = damperlab::catalog::load(entry.slug).unwrap();
-        assert_eq!(detached_mounts(&file), Vec::new(), "{}", entry.slug);
-        assert_eq!(detached_note(&file), None, "{}", entry.slug);
+        let (file, model) = damperlab::catalog::load(entry.slug).unwrap();
+        assert_eq!(detached_mounts(&file, &model), Vec::new(), "{}", entry.slug);
+        assert_eq!(detached_note(&file, &model), None, "{}", entry.slug);
     }
-    let (mut file, _) = damperlab::catalog::load("paper-block").unwrap();
+    let (mut file, model) = damperlab::catalog::load("paper-block").unwrap();
     let i = file
         .springs
         .iter()
@@ -938,11 +938,11 @@ fn a_mount_off_its_body_is_pointed_out() {
     };
     let at = file.springs[i].at.unwrap();
     file.springs[i].at = Some([b.position[0] + 0.5 * w + 0.5, at[1]]);
-    let found = detached_mounts(&file);
+    let found = detached_mounts(&file, &model);
     assert_eq!(found.len(), 1, "{found:?}");
     assert_eq!(found[0].link, file.springs[i].id);
     assert!((found[0].nearest[0] - (b.position[0] + 0.5 * w)).abs() < 1e-12);
-    let note = detached_note(&file).unwrap();
+    let note = detached_note(&file, &model).unwrap();
     assert!(
         note.contains(&file.springs[i].id) && note.contains("0.5 m off its outline"),
         "{note}"

@@ -5,7 +5,7 @@
 //! ([`crate::solver::energy`]), and which mount sits off its body. Modes are numbered from 1.
 
 use super::format::sig;
-use crate::model::{Axis, LinkKind, Model, ModelFile, Shape};
+use crate::model::{Axis, End, LinkKind, Model, ModelFile, Shape};
 use crate::solver::{Analysis, Energy, Uncoupled};
 
 /// Springs whose shares agree to this fraction of the largest are named together (the two
@@ -163,15 +163,15 @@ pub struct Detached {
 const DETACHED: f64 = 0.05;
 
 /// The springs' and dashpots' points that lie off their bodies' outlines (bodies without an
-/// outline are points and are not checked).
-pub fn detached_mounts(file: &ModelFile) -> Vec<Detached> {
+/// outline are points and are not checked). `model` is `file` checked: its links name their
+/// bodies by index, so this is linear in the model's size (the view draws it every frame).
+pub fn detached_mounts(file: &ModelFile, model: &Model) -> Vec<Detached> {
     let mut out = Vec::new();
-    let mut check = |link: &str, body_id: &str, point: Option<[f64; 2]>| {
-        let Some(point) = point else { return };
-        let Some(j) = file.bodies.iter().position(|b| b.id == body_id) else {
+    let mut check = |link: &str, end: End, point: Option<[f64; 2]>| {
+        let (End::Body(j), Some(point)) = (end, point) else {
             return;
         };
-        let b = &file.bodies[j];
+        let Some(b) = file.bodies.get(j) else { return };
         let c = b.position;
         let (nearest, size) = match b.shape {
             Some(Shape::Rect([w, h])) => (
@@ -198,30 +198,31 @@ pub fn detached_mounts(file: &ModelFile) -> Vec<Detached> {
             out.push(Detached {
                 link: link.to_owned(),
                 body: j,
-                body_id: body_id.to_owned(),
+                body_id: b.id.clone(),
                 point,
                 nearest,
             });
         }
     };
-    let links = file
+    let springs = file
         .springs
         .iter()
-        .map(|s| (&s.id, s.kind, &s.from, &s.to, s.at, s.from_at, s.to_at))
-        .chain(
-            file.dashpots
-                .iter()
-                .map(|d| (&d.id, d.kind, &d.from, &d.to, d.at, d.from_at, d.to_at)),
-        );
-    for (id, kind, from, to, at, from_at, to_at) in links {
+        .map(|s| (s.kind, s.at, s.from_at, s.to_at))
+        .zip(&model.springs);
+    let dashpots = file
+        .dashpots
+        .iter()
+        .map(|d| (d.kind, d.at, d.from_at, d.to_at))
+        .zip(&model.dashpots);
+    for ((kind, at, from_at, to_at), link) in springs.chain(dashpots) {
         match kind {
             LinkKind::Bushing => {
-                check(id, from, at);
-                check(id, to, at);
+                check(&link.id, link.from, at);
+                check(&link.id, link.to, at);
             }
             LinkKind::Coil => {
-                check(id, from, from_at);
-                check(id, to, to_at);
+                check(&link.id, link.from, from_at);
+                check(&link.id, link.to, to_at);
             }
         }
     }
@@ -229,8 +230,8 @@ pub fn detached_mounts(file: &ModelFile) -> Vec<Detached> {
 }
 
 /// "The bushing “left” acts on “block” at (0.9, 0) m, 0.4 m off its outline: …", or `None`.
-pub fn detached_note(file: &ModelFile) -> Option<String> {
-    let found = detached_mounts(file);
+pub fn detached_note(file: &ModelFile, model: &Model) -> Option<String> {
+    let found = detached_mounts(file, model);
     let first = found.first()?;
     let gap = (first.point[0] - first.nearest[0]).hypot(first.point[1] - first.nearest[1]);
     let more = match found.len() {

@@ -25,7 +25,7 @@ pub fn ModesTable(props: &Props) -> Html {
     let modes = &analysis.modes;
     let advice = crate::draw::advice::missing(&props.results.model, analysis)
         .map(|text| html! { <p class="advice" id="model-advice" role="status">{ text }</p> });
-    let mounts = crate::draw::advice::detached_note(&state.file)
+    let mounts = crate::draw::advice::detached_note(&state.file, &state.model)
         .map(|text| html! { <p class="advice" id="mount-advice" role="status">{ text }</p> });
     if modes.is_empty() {
         return html! { <div class="modes">{ for advice }{ for mounts }</div> };

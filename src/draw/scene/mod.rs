@@ -353,7 +353,7 @@ pub fn build(input: &SceneInput) -> Scene {
     );
 
     // A mount off its body: a dashed leader from the point to the body's outline.
-    for d in super::advice::detached_mounts(input.file) {
+    for d in super::advice::detached_mounts(input.file, input.model) {
         if d.body < input.model.bodies.len() {
             let end = End::Body(d.body);
             push(
