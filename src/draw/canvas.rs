@@ -201,6 +201,9 @@ pub fn render(
     ctx.set_line_cap("round");
     let mut dash: &[f64] = &[];
     ctx.set_line_dash(&js_sys::Array::new())?;
+    // The canvas parses every font it is given, even the last one again: labels set it only
+    // when it changes.
+    let mut font = String::new();
     for item in &scene.items {
         let wanted = look(item.style).dash;
         if wanted != dash {
@@ -211,7 +214,7 @@ pub fn render(
             ctx.set_line_dash(&array)?;
             dash = wanted;
         }
-        draw_item(&ctx, item, legibility)?;
+        draw_item(&ctx, item, legibility, &mut font)?;
     }
     Ok(())
 }
@@ -233,6 +236,7 @@ fn draw_item(
     ctx: &CanvasRenderingContext2d,
     item: &Item,
     legibility: Legibility,
+    font: &mut String,
 ) -> Result<(), JsValue> {
     let l = look(item.style);
     // A spring's strain-energy weight widens it (the same width hit-testing uses).
@@ -316,7 +320,11 @@ fn draw_item(
         }
         Prim::Text { at, text, align } => {
             let px = font_px(item.style, legibility.text_px);
-            ctx.set_font(&format!("{} {px:.1}px system-ui, sans-serif", l.weight));
+            let wanted = format!("{} {px:.1}px system-ui, sans-serif", l.weight);
+            if *font != wanted {
+                ctx.set_font(&wanted);
+                *font = wanted;
+            }
             ctx.set_text_baseline("middle");
             ctx.set_text_align(match align {
                 Align::Centre => "center",

@@ -5,9 +5,9 @@
 //! point. Curves differ by dash as well as colour.
 //! Returns the plotting area's geometry so that a pointer can drag the cursor.
 
+use super::plot_canvas::PlotCanvas;
 use plotters::prelude::*;
 use plotters::series::DashedLineSeries;
-use plotters_canvas::CanvasBackend;
 use web_sys::HtmlCanvasElement;
 
 use super::canvas::Legibility;
@@ -31,8 +31,7 @@ pub fn draw(
     dpr: f64,
     legibility: Legibility,
 ) -> Result<ChartGeometry, String> {
-    let backend = CanvasBackend::with_canvas_object(canvas.clone())
-        .ok_or("the chart canvas has no 2-D context")?;
+    let backend = PlotCanvas::new(canvas).ok_or("the chart canvas has no 2-D context")?;
     let root = backend.into_drawing_area();
     root.fill(&WHITE).map_err(|e| e.to_string())?;
     let px = |v: f64| (v * dpr).round() as i32;
@@ -121,6 +120,9 @@ pub fn draw(
             amp.draw_series(std::iter::once(Rectangle::new([(a, y0), (b, y1)], fill)))
                 .map_err(|e| e.to_string())?;
         }
+        // Marker labels that would overlap the one before are left out (a 30-body chain has
+        // 90 natural frequencies in a few hundred pixels); the hover note names any marker.
+        let mut label_from = i32::MIN;
         for &(mode, f) in &data.markers {
             let style = ShapeStyle {
                 color: RGBColor(120, 120, 120).to_rgba(),
@@ -134,9 +136,14 @@ pub fn draw(
                 style,
             ))
             .map_err(|e| e.to_string())?;
-            if at == 0 {
+            let label = format!("f{mode}");
+            let x = amp.backend_coord(&(f, y1)).0;
+            if at == 0 && x >= label_from {
+                // About 0.6 of the font size per character, and a gap.
+                let width = 0.6 * text_px * dpr * label.len() as f64;
+                label_from = x + (width + 4.0 * dpr).round() as i32;
                 amp.draw_series(std::iter::once(Text::new(
-                    format!("f{mode}"),
+                    label,
                     (f, y1),
                     tick.clone().color(&RGBColor(90, 90, 90)),
                 )))
@@ -346,7 +353,7 @@ pub(crate) fn scaled(size: f64, legibility: Legibility) -> f64 {
 
 type Cartesian<'a> = ChartContext<
     'a,
-    CanvasBackend,
+    PlotCanvas,
     Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
 >;
 

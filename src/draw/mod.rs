@@ -5,8 +5,9 @@
 //! method's steps as tables ([`method`]), what the glass-box views show beside them
 //! ([`glass`]) and those views as HTML text ([`markup`]), a periodic load's harmonics and
 //! response ([`periodic`]) and the sentences that say what to change ([`advice`]). The canvas
-//! renderers ([`canvas`], [`chart`], [`periodic_chart`]) only exist on wasm32: they stroke what
-//! the geometry says, with web_sys and plotters, and know nothing of Yew.
+//! renderers ([`canvas`], [`chart`], [`periodic_chart`], [`runup_chart`], and the charts'
+//! plotters backend [`plot_canvas`]) only exist on wasm32: they stroke what the geometry says,
+//! with web_sys and plotters, and know nothing of Yew.
 
 pub mod advice;
 pub mod chart_data;
@@ -29,5 +30,7 @@ pub mod canvas;
 pub mod chart;
 #[cfg(target_arch = "wasm32")]
 pub mod periodic_chart;
+#[cfg(target_arch = "wasm32")]
+pub mod plot_canvas;
 #[cfg(target_arch = "wasm32")]
 pub mod runup_chart;

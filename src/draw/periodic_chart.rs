@@ -6,8 +6,8 @@
 use plotters::prelude::*;
 
 use super::canvas::Legibility;
+use super::plot_canvas::PlotCanvas;
 use plotters::series::DashedLineSeries;
-use plotters_canvas::CanvasBackend;
 use web_sys::HtmlCanvasElement;
 
 use super::chart::colour;
@@ -16,9 +16,8 @@ use super::periodic::{LoadHarmonic, OutputPeriod};
 
 fn area(
     canvas: &HtmlCanvasElement,
-) -> Result<DrawingArea<CanvasBackend, plotters::coord::Shift>, String> {
-    let backend =
-        CanvasBackend::with_canvas_object(canvas.clone()).ok_or("the canvas has no 2-D context")?;
+) -> Result<DrawingArea<PlotCanvas, plotters::coord::Shift>, String> {
+    let backend = PlotCanvas::new(canvas).ok_or("the canvas has no 2-D context")?;
     let root = backend.into_drawing_area();
     root.fill(&WHITE).map_err(|e| e.to_string())?;
     Ok(root)

@@ -2,8 +2,8 @@
 //! the envelope of one output's response against the instantaneous speed, over the
 //! steady-state amplitude of the same output (the limit of a slow sweep).
 
+use super::plot_canvas::PlotCanvas;
 use plotters::prelude::*;
-use plotters_canvas::CanvasBackend;
 use web_sys::HtmlCanvasElement;
 
 use super::chart::colour;
@@ -20,8 +20,7 @@ pub fn draw_runup(
     dpr: f64,
     legibility: super::canvas::Legibility,
 ) -> Result<(), String> {
-    let backend =
-        CanvasBackend::with_canvas_object(canvas.clone()).ok_or("the canvas has no 2-D context")?;
+    let backend = PlotCanvas::new(canvas).ok_or("the canvas has no 2-D context")?;
     let root = backend.into_drawing_area();
     root.fill(&WHITE).map_err(|e| e.to_string())?;
     let px = |v: f64| (v * dpr).round() as i32;
