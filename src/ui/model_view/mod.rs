@@ -158,10 +158,9 @@ pub fn ModelView(props: &Props) -> Html {
             {
                 p.fit();
             }
-            let view = &s.view;
-            if !view.playing || p.motion.is_empty() {
-                p.paint();
-            }
+            p.looping = s.view.playing && !p.motion.is_empty();
+            drop(p);
+            Painter::request(&painter);
         });
     }
 
@@ -229,7 +228,8 @@ pub fn ModelView(props: &Props) -> Html {
                             p.fitted,
                         ));
                         p.adjusted = true;
-                        p.paint();
+                        drop(p);
+                        Painter::request(&painter);
                     }
                 });
             let options = web_sys::AddEventListenerOptions::new();
@@ -385,7 +385,8 @@ pub fn ModelView(props: &Props) -> Html {
             if let Some(view) = p.view {
                 p.overlay = interaction.borrow().overlay(&view);
             }
-            p.paint();
+            drop(p);
+            Painter::request(&painter);
         })
     };
     let on_down = handler(Interaction::down);
@@ -398,7 +399,8 @@ pub fn ModelView(props: &Props) -> Html {
             perform(outs, &state, &painter);
             let mut p = painter.borrow_mut();
             p.overlay = Default::default();
-            p.paint();
+            drop(p);
+            Painter::request(&painter);
         })
     };
     let on_double = {
@@ -406,7 +408,8 @@ pub fn ModelView(props: &Props) -> Html {
         Callback::from(move |_: MouseEvent| {
             let mut p = painter.borrow_mut();
             p.fit();
-            p.paint();
+            drop(p);
+            Painter::request(&painter);
         })
     };
     let on_key = {
@@ -471,7 +474,8 @@ pub fn ModelView(props: &Props) -> Html {
                 "0" => {
                     let mut p = painter.borrow_mut();
                     p.fit();
-                    p.paint();
+                    drop(p);
+                    Painter::request(&painter);
                     e.prevent_default();
                     return;
                 }
@@ -486,7 +490,8 @@ pub fn ModelView(props: &Props) -> Html {
             if let Some(view) = p.view {
                 p.overlay = interaction.borrow().overlay(&view);
             }
-            p.paint();
+            drop(p);
+            Painter::request(&painter);
         })
     };
 

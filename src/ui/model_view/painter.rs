@@ -1,9 +1,13 @@
 //! What the model view's frames draw: the document, the animated motion, the selection and its
-//! handles, and the pointer's overlay. The component refreshes it on every render; the animation loop and the pointer
-//! handlers paint it directly, without a render, so the part follows the pointer at once.
+//! handles, and the pointer's overlay. The component refreshes it on every render; the animation
+//! loop paints it every frame, and renders and pointer handlers ask for one paint at the next
+//! frame ([`Painter::request`]), so that however many events and renders a frame has, the
+//! model is painted once, with the newest of them.
 
+use std::cell::RefCell;
 use std::rc::Rc;
 
+use gloo_render::{AnimationFrame, request_animation_frame};
 use web_sys::HtmlCanvasElement;
 
 use crate::doc::Target;
@@ -49,6 +53,10 @@ pub struct Painter {
     pub scene: Scene,
     /// Each spring's share of the animated mode's strain energy, drawn as its line weight.
     pub weights: Option<Vec<f64>>,
+    /// The animation loop runs: it paints every frame.
+    pub looping: bool,
+    /// A paint asked for by [`Painter::request`], at the next frame.
+    pending: Option<AnimationFrame>,
 }
 
 impl Painter {
@@ -76,7 +84,24 @@ impl Painter {
             overlay: Overlay::default(),
             scene: Scene::default(),
             weights: None,
+            looping: false,
+            pending: None,
         }
+    }
+
+    /// Paints at the next animation frame, once however often this is asked before then (the
+    /// animation loop, while it runs, paints that frame anyway).
+    pub fn request(this: &Rc<RefCell<Painter>>) {
+        let mut p = this.borrow_mut();
+        if p.looping || p.pending.is_some() {
+            return;
+        }
+        let painter = this.clone();
+        p.pending = Some(request_animation_frame(move |_| {
+            let mut p = painter.borrow_mut();
+            p.pending = None;
+            p.paint();
+        }));
     }
 
     /// What a fit now would fit: the model's outline and the animation's excursion (m).
