@@ -7,7 +7,7 @@ use yew::prelude::*;
 
 use super::StateHandle;
 use super::results::Results;
-use crate::doc::{Action, Animation};
+use crate::doc::{Action, Animation, AppState};
 use crate::draw::format::sig;
 use crate::solver::modes::describe;
 
@@ -31,6 +31,47 @@ pub fn ModesTable(props: &Props) -> Html {
         return html! { <div class="modes">{ for advice }{ for mounts }</div> };
     }
     let proportional = modes.proportional;
+    let energy = props.results.energy();
+    let raise = energy
+        .as_ref()
+        .filter(|_| state.view.mode < modes.len())
+        .and_then(|e| crate::draw::advice::raise_mode(&props.results.model, e, state.view.mode));
+    let selected = (state.view.animation == Animation::Mode).then_some(state.view.mode);
+    html! {
+        <div class="modes">
+            { for advice }
+            { for mounts }
+            <ModeRows results={props.results.clone()} {selected} dispatch={state.dispatcher()} />
+            if let Some(text) = raise {
+                <p class="small raise-mode" id="raise-mode">{ text }</p>
+            }
+            <p class="muted small">
+                { if proportional { "Rayleigh damping: ζ = α/(2ω) + βω/2." } else { "With dashpots: ζ from the state-space eigenvalues." } }
+                if modes.rigid_count() > 0 {
+                    { format!(" {} rigid-body mode(s): the model is free to move that way.", modes.rigid_count()) }
+                }
+            </p>
+        </div>
+    }
+}
+
+#[derive(Properties, PartialEq)]
+struct RowsProps {
+    results: Results,
+    /// The animated mode, if a mode is animated.
+    selected: Option<usize>,
+    dispatch: UseReducerDispatcher<AppState>,
+}
+
+/// The table itself: one row per mode. Its own component, compared by the results' revision
+/// and the selected mode, so that a drag (a new document on every pointer move, results one
+/// frame later) rebuilds its rows once per analysis rather than on every change of the page.
+#[component]
+fn ModeRows(props: &RowsProps) -> Html {
+    let Ok(analysis) = props.results.analysis.as_ref() else {
+        return Html::default();
+    };
+    let modes = &analysis.modes;
     // Exact damping; with dashpots it arrives a moment after the frequencies.
     let damping = props.results.damping();
     let energy = props.results.energy();
@@ -41,17 +82,13 @@ pub fn ModesTable(props: &Props) -> Html {
             .and_then(|e| crate::draw::glass::dominant(model, e, i))
             .unwrap_or_else(|| "—".to_owned())
     };
-    let raise = energy
-        .as_ref()
-        .filter(|_| state.view.mode < modes.len())
-        .and_then(|e| crate::draw::advice::raise_mode(model, e, state.view.mode));
     let rows = (0..modes.len()).map(|i| {
-        let selected = state.view.mode == i && state.view.animation == Animation::Mode;
+        let selected = props.selected == Some(i);
         let onclick = {
-            let state = state.clone();
+            let dispatch = props.dispatch.clone();
             Callback::from(move |_| {
-                state.dispatch(Action::SelectMode(i));
-                state.dispatch(Action::SetAnimation(Animation::Mode));
+                dispatch.dispatch(Action::SelectMode(i));
+                dispatch.dispatch(Action::SetAnimation(Animation::Mode));
             })
         };
         let zeta = match damping.map(|d| d[i]) {
@@ -69,8 +106,8 @@ pub fn ModesTable(props: &Props) -> Html {
         let frequency = if modes.rigid[i] {
             html! { { "0 (rigid)" } }
         } else {
-            let state = state.clone();
-            let to_cursor = Callback::from(move |_| state.dispatch(Action::SetExcitation(f_i)));
+            let dispatch = props.dispatch.clone();
+            let to_cursor = Callback::from(move |_| dispatch.dispatch(Action::SetExcitation(f_i)));
             html! {
                 <button type="button" class="link-button cursor-to" onclick={to_cursor}
                     title="Move the chart's cursor to this frequency"
@@ -79,37 +116,24 @@ pub fn ModesTable(props: &Props) -> Html {
         };
         html! {
             <tr class={classes!(selected.then_some("selected"), modes.rigid[i].then_some("rigid"))}
-                data-mode={(i + 1).to_string()}>
-                <td>
+                data-mode={(i + 1).to_string()} role="row">
+                <td role="cell">
                     <button type="button" class="row-button" onclick={onclick} aria-pressed={selected.to_string()}
                         aria-label={format!("Animate mode {}", i + 1)}>{ i + 1 }</button>
                 </td>
-                <td class="num frequency">{ frequency }</td>
-                <td class="num">{ zeta }</td>
-                <td class="motion">{ describe(&analysis.assembly, modes, i) }</td>
-                <td class="dominant">{ dominant(i) }</td>
+                <td class="num frequency" role="cell">{ frequency }</td>
+                <td class="num" role="cell">{ zeta }</td>
+                <td class="motion" role="cell">{ describe(&analysis.assembly, modes, i) }</td>
+                <td class="dominant" role="cell">{ dominant(i) }</td>
             </tr>
         }
     });
     html! {
-        <div class="modes">
-            { for advice }
-            { for mounts }
-            <table class="modes-table" id="modes-table" aria-busy={damping.is_none().to_string()}>
-                <thead>
-                    <tr><th scope="col">{ "mode" }</th><th scope="col" class="num">{ "f (Hz)" }</th><th scope="col" class="num">{ "ζ" }</th><th scope="col">{ "motion" }</th><th scope="col" title="the spring holding the largest share of the mode's strain energy">{ "most strain in" }</th></tr>
+        <table class="modes-table" id="modes-table" role="table" aria-busy={damping.is_none().to_string()}>
+                <thead role="rowgroup">
+                    <tr role="row"><th scope="col" role="columnheader">{ "mode" }</th><th scope="col" class="num" role="columnheader">{ "f (Hz)" }</th><th scope="col" class="num" role="columnheader">{ "ζ" }</th><th scope="col" role="columnheader">{ "motion" }</th><th scope="col" role="columnheader" title="the spring holding the largest share of the mode's strain energy">{ "most strain in" }</th></tr>
                 </thead>
-                <tbody>{ for rows }</tbody>
+                <tbody role="rowgroup">{ for rows }</tbody>
             </table>
-            if let Some(text) = raise {
-                <p class="small raise-mode" id="raise-mode">{ text }</p>
-            }
-            <p class="muted small">
-                { if proportional { "Rayleigh damping: ζ = α/(2ω) + βω/2." } else { "With dashpots: ζ from the state-space eigenvalues." } }
-                if modes.rigid_count() > 0 {
-                    { format!(" {} rigid-body mode(s): the model is free to move that way.", modes.rigid_count()) }
-                }
-            </p>
-        </div>
     }
 }
