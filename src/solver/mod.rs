@@ -22,6 +22,7 @@ pub mod periodic;
 pub mod runup;
 pub mod statespace;
 pub mod sweep;
+pub mod symeig;
 pub mod transfer;
 
 pub use assemble::{Assembly, Dof, DofMap, Excitation};

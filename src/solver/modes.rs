@@ -331,8 +331,8 @@ fn natural_modes(asm: &Assembly) -> Result<(Vec<f64>, DMatrix<f64>, usize), Solv
 /// The eigenvalues and orthonormal eigenvectors (columns) of the symmetric `h`, or `None` if
 /// the iteration does not converge. Natively by faer (blocked Householder tridiagonalisation
 /// and divide and conquer: two to three times nalgebra's speed for a few hundred DOFs); in
-/// the page by nalgebra's tridiagonal QR, which the page already contains (faer would add to
-/// its size, for models whose analysis a worker runs anyway).
+/// the page by [`super::symeig`] on flat columns (faer would add to the page's size, for
+/// models whose analysis a worker runs anyway).
 #[cfg(not(target_arch = "wasm32"))]
 fn symmetric_eigen(h: DMatrix<f64>) -> Option<SymmetricEigen<f64, nalgebra::Dyn>> {
     let n = h.nrows();
@@ -349,7 +349,11 @@ fn symmetric_eigen(h: DMatrix<f64>) -> Option<SymmetricEigen<f64, nalgebra::Dyn>
 #[cfg(target_arch = "wasm32")]
 fn symmetric_eigen(h: DMatrix<f64>) -> Option<SymmetricEigen<f64, nalgebra::Dyn>> {
     let n = h.nrows();
-    SymmetricEigen::try_new(h, f64::EPSILON, 100 * n.max(10))
+    let (values, vectors) = super::symeig::symmetric_eigen(h.as_slice(), n)?;
+    Some(SymmetricEigen {
+        eigenvalues: DVector::from_vec(values),
+        eigenvectors: DMatrix::from_vec(n, n, vectors),
+    })
 }
 
 /// An M-orthonormal basis of the rigid-body motions `null` (columns): Gram–Schmidt in the M
