@@ -201,9 +201,7 @@ pub fn render(
     ctx.set_line_cap("round");
     let mut dash: &[f64] = &[];
     ctx.set_line_dash(&js_sys::Array::new())?;
-    // The canvas parses every font it is given, even the last one again: labels set it only
-    // when it changes.
-    let mut font = String::new();
+    let mut pen = Pen::new(&ctx);
     for item in &scene.items {
         let wanted = look(item.style).dash;
         if wanted != dash {
@@ -214,7 +212,7 @@ pub fn render(
             ctx.set_line_dash(&array)?;
             dash = wanted;
         }
-        draw_item(&ctx, item, legibility, &mut font)?;
+        draw_item(&mut pen, item, legibility)?;
     }
     Ok(())
 }
@@ -232,16 +230,73 @@ fn path(ctx: &CanvasRenderingContext2d, points: &[[f64; 2]], closed: bool) {
     }
 }
 
-fn draw_item(
-    ctx: &CanvasRenderingContext2d,
-    item: &Item,
-    legibility: Legibility,
-    font: &mut String,
-) -> Result<(), JsValue> {
+/// The context's styles as this drawing last set them, so that each is set only when it
+/// changes: the canvas parses every colour and font it is given, even the last one again, and
+/// each crosses from WebAssembly as a new string.
+struct Pen<'a> {
+    ctx: &'a CanvasRenderingContext2d,
+    fill: &'static str,
+    stroke: &'static str,
+    width: f64,
+    font: String,
+    align: &'static str,
+}
+
+impl<'a> Pen<'a> {
+    fn new(ctx: &'a CanvasRenderingContext2d) -> Pen<'a> {
+        ctx.set_text_baseline("middle");
+        Pen {
+            ctx,
+            fill: "",
+            stroke: "",
+            width: f64::NAN,
+            font: String::new(),
+            align: "",
+        }
+    }
+
+    fn fill(&mut self, colour: &'static str) {
+        if self.fill != colour {
+            self.ctx.set_fill_style_str(colour);
+            self.fill = colour;
+        }
+    }
+
+    fn stroke(&mut self, colour: &'static str) {
+        if self.stroke != colour {
+            self.ctx.set_stroke_style_str(colour);
+            self.stroke = colour;
+        }
+    }
+
+    fn width(&mut self, width: f64) {
+        if self.width != width {
+            self.ctx.set_line_width(width);
+            self.width = width;
+        }
+    }
+
+    fn font(&mut self, font: String) {
+        if self.font != font {
+            self.ctx.set_font(&font);
+            self.font = font;
+        }
+    }
+
+    fn align(&mut self, align: &'static str) {
+        if self.align != align {
+            self.ctx.set_text_align(align);
+            self.align = align;
+        }
+    }
+}
+
+fn draw_item(pen: &mut Pen, item: &Item, legibility: Legibility) -> Result<(), JsValue> {
+    let ctx = pen.ctx;
     let l = look(item.style);
     // A spring's strain-energy weight widens it (the same width hit-testing uses).
     let width = l.width + item.extra_width();
-    ctx.set_line_width(legibility.line * if item.selected { width + 1.5 } else { width });
+    pen.width(legibility.line * if item.selected { width + 1.5 } else { width });
     let stroke = if item.selected {
         Some(SELECTED)
     } else {
@@ -251,18 +306,18 @@ fn draw_item(
         Prim::Polygon(points) => {
             path(ctx, points, true);
             if let Some(fill) = l.fill {
-                ctx.set_fill_style_str(fill);
+                pen.fill(fill);
                 ctx.fill();
             }
             if let Some(s) = stroke {
-                ctx.set_stroke_style_str(s);
+                pen.stroke(s);
                 ctx.stroke();
             }
         }
         Prim::Polyline(points) => {
             path(ctx, points, false);
             if let Some(s) = stroke {
-                ctx.set_stroke_style_str(s);
+                pen.stroke(s);
                 ctx.stroke();
             }
         }
@@ -273,7 +328,7 @@ fn draw_item(
                 ctx.line_to(b[0], b[1]);
             }
             if let Some(s) = stroke {
-                ctx.set_stroke_style_str(s);
+                pen.stroke(s);
                 ctx.stroke();
             }
         }
@@ -287,18 +342,18 @@ fn draw_item(
                 std::f64::consts::TAU,
             )?;
             if let Some(fill) = l.fill.filter(|_| item.style != Style::Load) {
-                ctx.set_fill_style_str(fill);
+                pen.fill(fill);
                 ctx.fill();
             }
             if let Some(s) = stroke {
-                ctx.set_stroke_style_str(s);
+                pen.stroke(s);
                 ctx.stroke();
             }
         }
         Prim::Arrow { from, to } => {
             path(ctx, &[*from, *to], false);
             let s = stroke.unwrap_or("#222");
-            ctx.set_stroke_style_str(s);
+            pen.stroke(s);
             ctx.stroke();
             let (dx, dy) = (to[0] - from[0], to[1] - from[1]);
             let length = dx.hypot(dy).max(1e-9);
@@ -315,18 +370,13 @@ fn draw_item(
                 ],
                 true,
             );
-            ctx.set_fill_style_str(s);
+            pen.fill(s);
             ctx.fill();
         }
         Prim::Text { at, text, align } => {
             let px = font_px(item.style, legibility.text_px);
-            let wanted = format!("{} {px:.1}px system-ui, sans-serif", l.weight);
-            if *font != wanted {
-                ctx.set_font(&wanted);
-                *font = wanted;
-            }
-            ctx.set_text_baseline("middle");
-            ctx.set_text_align(match align {
+            pen.font(format!("{} {px:.1}px system-ui, sans-serif", l.weight));
+            pen.align(match align {
                 Align::Centre => "center",
                 Align::Left => "left",
                 Align::Right => "right",
@@ -336,11 +386,11 @@ fn draw_item(
                 Style::BodyLabel | Style::DraftLabel | Style::ShareLabel
             ) {
                 // A halo keeps the name readable over springs and outlines.
-                ctx.set_line_width(3.0);
-                ctx.set_stroke_style_str("rgba(255, 255, 255, 0.85)");
+                pen.width(3.0);
+                pen.stroke("rgba(255, 255, 255, 0.85)");
                 ctx.stroke_text(text, at[0], at[1])?;
             }
-            ctx.set_fill_style_str(if item.selected {
+            pen.fill(if item.selected {
                 "#9a5b00"
             } else {
                 l.fill.unwrap_or("#222")
