@@ -711,7 +711,7 @@ impl<'a> Harmonic<'a> {
                 self.woodbury_block(b, &omegas, cols.clone(), &mut direct, &products_t, &v_t);
             }
             // Yᵀ = Qᵀ (C Φ)ᵀ: one column per output over the block's frequencies.
-            b.yt.gemm(1.0, &b.qt, &out_t, 0.0);
+            product(&mut b.yt, &b.qt, &out_t);
             let ys = b.yt.as_slice();
             for (o, out) in values.iter_mut().enumerate() {
                 let (re, im) = ys[o * 2 * block..(o + 1) * 2 * block].split_at(block);
@@ -765,8 +765,8 @@ impl<'a> Harmonic<'a> {
         v_t: &DMatrix<f64>,
     ) {
         let (n, r, block) = (self.modes.len(), self.g.len(), b.block);
-        b.st.gemm(1.0, &b.izt, products_t, 0.0);
-        b.tt.gemm(1.0, &b.qt, v_t, 0.0);
+        product(&mut b.st, &b.izt, products_t);
+        product(&mut b.tt, &b.qt, v_t);
         b.ywt.fill(0.0);
         let (ss, ts) = (b.st.as_slice(), b.tt.as_slice());
         for (k, col) in cols.clone().enumerate() {
@@ -789,7 +789,7 @@ impl<'a> Harmonic<'a> {
                 direct[col] = true;
             }
         }
-        b.wt.gemm(1.0, &b.ywt, &self.v, 0.0);
+        product(&mut b.wt, &b.ywt, &self.v);
         let (z, w) = (b.izt.as_slice(), b.wt.as_slice());
         let q = b.qt.as_mut_slice();
         for i in (0..n).filter(|&i| self.coupled[i]) {
@@ -802,6 +802,17 @@ impl<'a> Harmonic<'a> {
             }
         }
     }
+}
+
+/// `c = a b`: in the page with WebAssembly SIMD ([`super::simd`]), elsewhere by nalgebra.
+fn product(c: &mut DMatrix<f64>, a: &DMatrix<f64>, b: &DMatrix<f64>) {
+    #[cfg(all(target_arch = "wasm32", target_feature = "simd128"))]
+    {
+        let (m, k, n) = (a.nrows(), a.ncols(), b.ncols());
+        super::simd::product(c.as_mut_slice(), a.as_slice(), b.as_slice(), m, k, n);
+    }
+    #[cfg(not(all(target_arch = "wasm32", target_feature = "simd128")))]
+    c.gemm(1.0, a, b, 0.0);
 }
 
 /// Frequencies per block of the modal sweep ([`Harmonic::sweep`]).

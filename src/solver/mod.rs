@@ -20,6 +20,8 @@ pub mod hqr;
 pub mod modes;
 pub mod periodic;
 pub mod runup;
+#[cfg(all(target_arch = "wasm32", target_feature = "simd128"))]
+pub mod simd;
 pub mod statespace;
 pub mod sweep;
 pub mod symeig;
