@@ -891,6 +891,12 @@ fn pair(r: usize, k: usize) -> (usize, usize) {
 /// [`WOODBURY_TOLERANCE`] (> [`POLE_TOLERANCE`]) of `max(ω_i², ω²)` — and of a size whose
 /// square neither overflows nor underflows, so that the plain formula is exact to rounding;
 /// where not, the caller redoes the values with [`reciprocal`] and the pole tests.
+#[cfg(all(target_arch = "wasm32", target_feature = "simd128"))]
+fn reciprocals(w: &[f64], wi2: f64, c: f64, re: &mut [f64], im: &mut [f64]) -> bool {
+    super::simd::reciprocals(w, wi2, c, WOODBURY_TOLERANCE, re, im)
+}
+
+#[cfg(not(all(target_arch = "wasm32", target_feature = "simd128")))]
 fn reciprocals(w: &[f64], wi2: f64, c: f64, re: &mut [f64], im: &mut [f64]) -> bool {
     let mut fast = true;
     for ((&w, zr), zi) in w.iter().zip(re.iter_mut()).zip(im.iter_mut()) {

@@ -1,5 +1,7 @@
-//! The sweep's dense product `C = A B` in the page, with WebAssembly SIMD: two rows of `f64`
-//! per instruction.
+//! The page's hottest loops with WebAssembly SIMD, two `f64` per instruction: the sweep's
+//! dense product `C = A B`, its modal receptances `1/z` over a block of frequencies, and the
+//! plane rotation of two columns that the QL iteration of the modes ([`super::symeig`])
+//! applies some n² times.
 //!
 //! The page is optimised for size, where the compiler vectorises nothing and nalgebra's
 //! product runs matrixmultiply's portable 4 × 4 kernel one number at a time; with dashpots
@@ -8,7 +10,10 @@
 //! four columns of `B`. Only built for wasm32 with `simd128` (the page and its Node tests);
 //! natively faer or nalgebra multiply.
 
-use core::arch::wasm32::{f64x2_add, f64x2_mul, f64x2_splat, v128, v128_load, v128_store};
+use core::arch::wasm32::{
+    f64x2_abs, f64x2_add, f64x2_div, f64x2_gt, f64x2_lt, f64x2_max, f64x2_mul, f64x2_neg,
+    f64x2_splat, f64x2_sub, i64x2_all_true, v128, v128_and, v128_load, v128_store,
+};
 
 /// `c = a b` for column-major `a` (`m × k`), `b` (`k × n`) and `c` (`m × n`).
 pub fn product(c: &mut [f64], a: &[f64], b: &[f64], m: usize, k: usize, n: usize) {
@@ -80,11 +85,137 @@ fn block(c: &mut [f64], a: &[f64], b: &[f64], m: usize, k: usize, i: usize, j: u
     }
 }
 
+/// The rotation `(x, y) ← (c x − s y, s x + c y)` of each row of two equally long columns.
+pub fn rotate(x: &mut [f64], y: &mut [f64], c: f64, s: f64) {
+    assert_eq!(x.len(), y.len(), "two columns of one matrix");
+    let pairs = x.len() / 2;
+    let (cv, sv) = (f64x2_splat(c), f64x2_splat(s));
+    for p in 0..pairs {
+        // SAFETY: rows 2p and 2p + 1 exist in both (p < len / 2); unaligned loads and stores.
+        unsafe {
+            let (px, py) = (x.as_mut_ptr().add(2 * p), y.as_mut_ptr().add(2 * p));
+            let (a, b) = (v128_load(px.cast::<v128>()), v128_load(py.cast::<v128>()));
+            v128_store(
+                px.cast::<v128>(),
+                f64x2_sub(f64x2_mul(cv, a), f64x2_mul(sv, b)),
+            );
+            v128_store(
+                py.cast::<v128>(),
+                f64x2_add(f64x2_mul(sv, a), f64x2_mul(cv, b)),
+            );
+        }
+    }
+    if x.len() % 2 == 1 {
+        let last = x.len() - 1;
+        let (a, b) = (x[last], y[last]);
+        x[last] = c * a - s * b;
+        y[last] = s * a + c * b;
+    }
+}
+
+/// `1/z` for `z = ω_i² − ω² + iωc` at each ω of `w`, into `re` and `im`, and whether every
+/// `|Re z|` exceeded `tolerance · max(ω_i², ω²)` with `|Re z|` and `|Im z|` in (1e-150, 1e150)
+/// (see `harmonic::reciprocals`, which this computes two frequencies at a time, to the bit).
+pub fn reciprocals(
+    w: &[f64],
+    wi2: f64,
+    c: f64,
+    tolerance: f64,
+    re: &mut [f64],
+    im: &mut [f64],
+) -> bool {
+    // As the scalar loop zips them: the buffers may be longer than the block's frequencies.
+    let (re, im) = (&mut re[..w.len()], &mut im[..w.len()]);
+    let pairs = w.len() / 2;
+    let (wi2v, cv, tol) = (f64x2_splat(wi2), f64x2_splat(c), f64x2_splat(tolerance));
+    let (tiny, huge, one) = (f64x2_splat(1e-150), f64x2_splat(1e150), f64x2_splat(1.0));
+    let mut fast = f64x2_lt(tiny, huge); // all ones
+    for p in 0..pairs {
+        // SAFETY: frequencies 2p and 2p + 1 exist in all three (p < len / 2); unaligned.
+        unsafe {
+            let wv = v128_load(w.as_ptr().add(2 * p).cast::<v128>());
+            let w2 = f64x2_mul(wv, wv);
+            let (a, b) = (f64x2_sub(wi2v, w2), f64x2_mul(wv, cv));
+            let size = f64x2_abs(a);
+            let far = f64x2_gt(size, f64x2_mul(tol, f64x2_max(wi2v, w2)));
+            let ranged = v128_and(
+                v128_and(f64x2_gt(size, tiny), f64x2_lt(size, huge)),
+                f64x2_lt(f64x2_abs(b), huge),
+            );
+            fast = v128_and(fast, v128_and(far, ranged));
+            let inv = f64x2_div(one, f64x2_add(f64x2_mul(a, a), f64x2_mul(b, b)));
+            v128_store(re.as_mut_ptr().add(2 * p).cast::<v128>(), f64x2_mul(a, inv));
+            let minus = f64x2_neg(f64x2_mul(b, inv));
+            v128_store(im.as_mut_ptr().add(2 * p).cast::<v128>(), minus);
+        }
+    }
+    let mut fast = i64x2_all_true(fast);
+    if w.len() % 2 == 1 {
+        let k = w.len() - 1;
+        let w2 = w[k] * w[k];
+        let (a, b) = (wi2 - w2, w[k] * c);
+        let size = a.abs();
+        fast &=
+            (size > tolerance * wi2.max(w2)) & (size > 1e-150) & (size < 1e150) & (b.abs() < 1e150);
+        let inv = 1.0 / (a * a + b * b);
+        (re[k], im[k]) = (a * inv, -b * inv);
+    }
+    fast
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use nalgebra::DMatrix;
     use wasm_bindgen_test::wasm_bindgen_test;
+
+    #[wasm_bindgen_test]
+    fn reciprocals_equal_the_scalar_formula_to_the_bit() {
+        let tolerance = 1e-6;
+        for (wi2, c) in [(400.0f64, 0.3), (1e-6, 1e-9), (1e24, 1e3), (0.0, 0.0)] {
+            for n in [0, 1, 2, 5, 64] {
+                // Frequencies around the pole, one of them on it.
+                let w: Vec<f64> = (0..n)
+                    .map(|i| wi2.sqrt() * (0.5 + i as f64 / 32.0))
+                    .collect();
+                let (mut re, mut im) = (vec![0.0; n], vec![0.0; n]);
+                let fast = reciprocals(&w, wi2, c, tolerance, &mut re, &mut im);
+                let mut want_fast = true;
+                for k in 0..n {
+                    let w2 = w[k] * w[k];
+                    let (a, b) = (wi2 - w2, w[k] * c);
+                    let size = a.abs();
+                    want_fast &= size > tolerance * wi2.max(w2)
+                        && size > 1e-150
+                        && size < 1e150
+                        && b.abs() < 1e150;
+                    let inv = 1.0 / (a * a + b * b);
+                    // Bit for bit; on the pole itself (0/0, not "fast": the caller redoes it)
+                    // a NaN either way, whose sign the two routes may differ in.
+                    let same =
+                        |x: f64, y: f64| x.to_bits() == y.to_bits() || (x.is_nan() && y.is_nan());
+                    assert!(same(re[k], a * inv), "{} vs {}", re[k], a * inv);
+                    assert!(same(im[k], -b * inv), "{} vs {}", im[k], -b * inv);
+                }
+                assert_eq!(fast, want_fast, "{wi2} {c} {n}");
+            }
+        }
+    }
+
+    #[wasm_bindgen_test]
+    fn rotation_equals_its_formula() {
+        for n in [0, 1, 2, 7, 90] {
+            let x0: Vec<f64> = (0..n).map(|i| (i as f64 * 0.7).sin() * 1e3).collect();
+            let y0: Vec<f64> = (0..n).map(|i| (i as f64 * 1.3).cos() * 1e-3).collect();
+            let (c, s) = (0.6, -0.8);
+            let (mut x, mut y) = (x0.clone(), y0.clone());
+            rotate(&mut x, &mut y, c, s);
+            for i in 0..n {
+                assert_eq!(x[i], c * x0[i] - s * y0[i]);
+                assert_eq!(y[i], s * x0[i] + c * y0[i]);
+            }
+        }
+    }
 
     #[wasm_bindgen_test]
     fn equals_nalgebra_for_every_shape_and_scale() {

@@ -15,6 +15,19 @@
 //! not below ε times the largest entry: a light sensor on a stiff joint keeps its small
 //! eigenvalues to their own relative precision.
 
+/// The rotation `(x, y) ← (c x − s y, s x + c y)` of two columns (in the page with SIMD).
+#[cfg(all(target_arch = "wasm32", target_feature = "simd128"))]
+use super::simd::rotate;
+
+#[cfg(not(all(target_arch = "wasm32", target_feature = "simd128")))]
+fn rotate(x: &mut [f64], y: &mut [f64], c: f64, s: f64) {
+    for (x, y) in x.iter_mut().zip(y.iter_mut()) {
+        let t = *y;
+        *y = s * *x + c * t;
+        *x = c * *x - s * t;
+    }
+}
+
 /// At most this many QL iterations per eigenvalue (LAPACK allows 30); two or three suffice.
 const MAX_ITERATIONS: usize = 30;
 
@@ -205,12 +218,7 @@ fn ql(v: &mut [f64], d: &mut [f64], e: &mut [f64], n: usize) -> Option<()> {
                 p = c * d[i] - s * g;
                 d[i + 1] = h + s * (c * g + s * d[i]);
                 let (left, right) = v.split_at_mut((i + 1) * n);
-                let (a, b) = (&mut left[i * n..], &mut right[..n]);
-                for (x, y) in a.iter_mut().zip(b.iter_mut()) {
-                    let t = *y;
-                    *y = s * *x + c * t;
-                    *x = c * *x - s * t;
-                }
+                rotate(&mut left[i * n..], &mut right[..n], c, s);
             }
             p = -s * s2 * c3 * el1 * e[l] / dl1;
             e[l] = s * p;
