@@ -292,13 +292,12 @@ impl<'a> Harmonic<'a> {
     /// is judged.
     fn modal_force_size(&self, f_abs: &DVector<f64>) -> Vec<f64> {
         let phi = &self.modes.shapes;
+        // Over the loaded DOFs only (a zero term adds nothing; the order of the others is kept).
+        let loaded: Vec<usize> = (0..f_abs.len()).filter(|&k| f_abs[k] != 0.0).collect();
         (0..self.modes.len())
             .map(|i| {
-                phi.column(i)
-                    .iter()
-                    .zip(f_abs.iter())
-                    .map(|(a, b)| a.abs() * b)
-                    .sum()
+                let column = phi.column(i);
+                loaded.iter().map(|&k| column[k].abs() * f_abs[k]).sum()
             })
             .collect()
     }
@@ -306,13 +305,12 @@ impl<'a> Harmonic<'a> {
     /// `Φᵀ f`.
     fn modal_force(&self, f: &DVector<C64>) -> Vec<C64> {
         let phi = &self.modes.shapes;
+        let zero = C64::new(0.0, 0.0);
+        let loaded: Vec<usize> = (0..f.len()).filter(|&k| f[k] != zero).collect();
         (0..self.modes.len())
             .map(|i| {
-                phi.column(i)
-                    .iter()
-                    .zip(f.iter())
-                    .map(|(a, b)| b * *a)
-                    .sum()
+                let column = phi.column(i);
+                loaded.iter().map(|&k| f[k] * column[k]).sum()
             })
             .collect()
     }
@@ -711,7 +709,7 @@ impl<'a> Harmonic<'a> {
                 self.woodbury_block(b, &omegas, cols.clone(), &mut direct, &products_t, &v_t);
             }
             // Yᵀ = Qᵀ (C Φ)ᵀ: one column per output over the block's frequencies.
-            b.yt.gemm(1.0, &b.qt, &out_t, 0.0);
+            product(&mut b.yt, &b.qt, &out_t);
             let ys = b.yt.as_slice();
             for (o, out) in values.iter_mut().enumerate() {
                 let (re, im) = ys[o * 2 * block..(o + 1) * 2 * block].split_at(block);
@@ -765,8 +763,8 @@ impl<'a> Harmonic<'a> {
         v_t: &DMatrix<f64>,
     ) {
         let (n, r, block) = (self.modes.len(), self.g.len(), b.block);
-        b.st.gemm(1.0, &b.izt, products_t, 0.0);
-        b.tt.gemm(1.0, &b.qt, v_t, 0.0);
+        product(&mut b.st, &b.izt, products_t);
+        product(&mut b.tt, &b.qt, v_t);
         b.ywt.fill(0.0);
         let (ss, ts) = (b.st.as_slice(), b.tt.as_slice());
         for (k, col) in cols.clone().enumerate() {
@@ -789,7 +787,7 @@ impl<'a> Harmonic<'a> {
                 direct[col] = true;
             }
         }
-        b.wt.gemm(1.0, &b.ywt, &self.v, 0.0);
+        product(&mut b.wt, &b.ywt, &self.v);
         let (z, w) = (b.izt.as_slice(), b.wt.as_slice());
         let q = b.qt.as_mut_slice();
         for i in (0..n).filter(|&i| self.coupled[i]) {
@@ -803,6 +801,38 @@ impl<'a> Harmonic<'a> {
         }
     }
 }
+
+/// `c = a b`, the sweep's dense products: natively from [`FAER_PRODUCT_FROM`] on by faer's
+/// kernel, else (and in the page, which does not link faer) by nalgebra's.
+fn product(c: &mut DMatrix<f64>, a: &DMatrix<f64>, b: &DMatrix<f64>) {
+    debug_assert!(a.ncols() == b.nrows() && c.nrows() == a.nrows() && c.ncols() == b.ncols());
+    if a.ncols() == 0 {
+        c.fill(0.0);
+        return;
+    }
+    #[cfg(not(target_arch = "wasm32"))]
+    if a.ncols() >= FAER_PRODUCT_FROM {
+        let (m, k, n) = (a.nrows(), a.ncols(), b.ncols());
+        faer::linalg::matmul::matmul(
+            faer::MatMut::from_column_major_slice_mut(c.as_mut_slice(), m, n),
+            faer::Accum::Replace,
+            faer::MatRef::from_column_major_slice(a.as_slice(), m, k),
+            faer::MatRef::from_column_major_slice(b.as_slice(), k, n),
+            1.0,
+            faer::Par::Seq,
+        );
+        super::avx::clear_upper_state();
+        return;
+    }
+    c.gemm(1.0, a, b, 0.0);
+}
+
+/// From this inner dimension (modes) on, natively, faer's product kernel runs the sweep's
+/// products: on the 100-body chain's (300 modes) the Rayleigh sweep takes 6.7 ms instead of
+/// 8.4, but on the 30-body chain's (90) 1.36 instead of 1.02; the two cross between 150 and
+/// 180 modes.
+#[cfg(not(target_arch = "wasm32"))]
+const FAER_PRODUCT_FROM: usize = 160;
 
 /// Frequencies per block of the modal sweep ([`Harmonic::sweep`]).
 const BLOCK: usize = 64;
@@ -1019,6 +1049,45 @@ mod tests {
         let expected = p[0] / z * modes.shapes[(0, 0)];
         let got = swept.values[0][1].unwrap();
         assert!((got - expected * (ex.at(w)[0] / f[0])).norm() < 1e-12 * got.norm());
+    }
+
+    /// The sweep's products (faer's kernel natively) agree with nalgebra's to rounding, on
+    /// blocks of the sweep's shapes with entries from 1e-3 to 1e12 of either sign (a sensor's
+    /// mass beside a bolted joint's stiffness), and on an empty inner dimension.
+    #[test]
+    fn sweep_products_match_nalgebra_across_scales() {
+        let mut seed = 0x2545_f491_4f6c_dd1du64;
+        let mut next = move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for (m, k, n) in [
+            (128, 300, 300),
+            (3, 160, 2),
+            (128, 90, 5),
+            (2, 3, 1),
+            (64, 17, 33),
+            (7, 0, 4),
+        ] {
+            let mut entry = || {
+                let scale = 10f64.powf(-3.0 + 15.0 * next());
+                if next() < 0.5 { -scale } else { scale }
+            };
+            let a = DMatrix::from_fn(m, k, |_, _| entry());
+            let b = DMatrix::from_fn(k, n, |_, _| entry());
+            let mut c = DMatrix::from_element(m, n, f64::NAN);
+            product(&mut c, &a, &b);
+            let reference = &a * &b;
+            let bound = a.abs() * b.abs();
+            for ((x, y), s) in c.iter().zip(reference.iter()).zip(bound.iter()) {
+                assert!(
+                    (x - y).abs() <= 4.0 * (k as f64 + 2.0) * f64::EPSILON * s,
+                    "{m}x{k}x{n}: {x} vs {y}"
+                );
+            }
+        }
     }
 
     #[test]

@@ -11,6 +11,8 @@
 //! ```
 
 pub mod assemble;
+#[cfg(not(target_arch = "wasm32"))]
+mod avx;
 pub mod damper;
 pub mod effect;
 pub mod energy;

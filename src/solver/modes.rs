@@ -337,8 +337,9 @@ fn natural_modes(asm: &Assembly) -> Result<(Vec<f64>, DMatrix<f64>, usize), Solv
 fn symmetric_eigen(h: DMatrix<f64>) -> Option<SymmetricEigen<f64, nalgebra::Dyn>> {
     let n = h.nrows();
     let evd = faer::MatRef::from_column_major_slice(h.as_slice(), n, n)
-        .self_adjoint_eigen(faer::Side::Lower)
-        .ok()?;
+        .self_adjoint_eigen(faer::Side::Lower);
+    super::avx::clear_upper_state();
+    let evd = evd.ok()?;
     let (values, vectors) = (evd.S().column_vector(), evd.U());
     Some(SymmetricEigen {
         eigenvalues: DVector::from_fn(n, |i, _| values[i]),

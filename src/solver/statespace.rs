@@ -204,9 +204,9 @@ fn faer_eigenvalues(a: &DMatrix<f64>) -> Option<Vec<Complex<f64>>> {
         return None;
     }
     let n = a.nrows();
-    let values = faer::MatRef::from_column_major_slice(a.as_slice(), n, n)
-        .eigenvalues()
-        .ok()?;
+    let values = faer::MatRef::from_column_major_slice(a.as_slice(), n, n).eigenvalues();
+    super::avx::clear_upper_state();
+    let values = values.ok()?;
     Some(values.iter().map(|c| Complex::new(c.re, c.im)).collect())
 }
 
