@@ -184,9 +184,7 @@ impl Modes {
             let is_rigid = i < rigid_count;
             rigid.push(is_rigid);
             omega.push(if is_rigid { 0.0 } else { l.sqrt() });
-            let mut phi = shapes.column(i).clone_owned();
-            fix_sign(&mut phi);
-            shapes.set_column(i, &phi);
+            fix_sign(&mut shapes.as_mut_slice()[i * n..(i + 1) * n]);
         }
 
         let proportional = asm.is_proportional();
@@ -226,27 +224,33 @@ impl Modes {
 /// `Σ_links Σ_r g_r (a_r · φ_i)²` for every mode i: the diagonal of `Φᵀ AᵀGA Φ`, summed link by
 /// link so that a stiff link does not swamp the others' share in rounding.
 fn link_energies(links: &[LinkRows], shapes: &DMatrix<f64>) -> Vec<f64> {
-    // Mode by mode, so that each shape is read down its column.
-    (0..shapes.ncols())
-        .map(|i| {
-            let phi = shapes.column(i);
-            let mut e = 0.0;
-            for link in links {
-                for r in 0..3 {
-                    let g = link.values[r];
-                    if g == 0.0 {
-                        continue;
-                    }
-                    let mut d = 0.0;
-                    for (&k, a) in link.dofs.iter().zip(&link.rows[r]) {
-                        d += a * phi[k];
-                    }
-                    e += g * d * d;
+    // Link by link over all modes at once, each DOF's row of Φ read along memory (a column of
+    // Φᵀ); every mode's sum keeps the order of its terms (links, then components, then DOFs).
+    let modes = shapes.ncols();
+    let mut e = vec![0.0; modes];
+    if links.is_empty() {
+        return e;
+    }
+    let phi_t = shapes.transpose();
+    let mut d = vec![0.0; modes];
+    for link in links {
+        for r in 0..3 {
+            let g = link.values[r];
+            if g == 0.0 {
+                continue;
+            }
+            d.fill(0.0);
+            for (&k, &a) in link.dofs.iter().zip(&link.rows[r]) {
+                for (d, phi) in d.iter_mut().zip(phi_t.column(k).iter()) {
+                    *d += a * phi;
                 }
             }
-            e
-        })
-        .collect()
+            for (e, d) in e.iter_mut().zip(&d) {
+                *e += g * d * d;
+            }
+        }
+    }
+    e
 }
 
 /// The eigenvalues ω² (ascending, the rigid-body ones first and set to 0), the mass-normalised
@@ -668,12 +672,12 @@ pub(crate) fn rayleigh_damping(omega: f64, rigid: bool, c: f64) -> ModeDamping {
 }
 
 /// Makes the component of largest magnitude positive (the first, if several tie within 1e-9).
-fn fix_sign(phi: &mut DVector<f64>) {
+fn fix_sign(phi: &mut [f64]) {
     let max = phi.iter().fold(0.0f64, |m, v| m.max(v.abs()));
     if let Some(first) = phi.iter().position(|v| v.abs() >= max * (1.0 - 1e-9))
         && phi[first] < 0.0
     {
-        phi.neg_mut();
+        phi.iter_mut().for_each(|v| *v = -*v);
     }
 }
 
