@@ -190,10 +190,9 @@ impl Modes {
         let proportional = asm.is_proportional();
         let modal_mass: Vec<f64> = (0..n)
             .map(|i| {
-                shapes
-                    .column(i)
+                shapes.as_slice()[i * n..(i + 1) * n]
                     .iter()
-                    .zip(asm.mass.iter())
+                    .zip(asm.mass.as_slice())
                     .map(|(p, m)| m * p * p)
                     .sum()
             })
@@ -241,7 +240,8 @@ fn link_energies(links: &[LinkRows], shapes: &DMatrix<f64>) -> Vec<f64> {
             }
             d.fill(0.0);
             for (&k, &a) in link.dofs.iter().zip(&link.rows[r]) {
-                for (d, phi) in d.iter_mut().zip(phi_t.column(k).iter()) {
+                let row = &phi_t.as_slice()[k * modes..(k + 1) * modes];
+                for (d, phi) in d.iter_mut().zip(row) {
                     *d += a * phi;
                 }
             }
@@ -259,17 +259,19 @@ fn natural_modes(asm: &Assembly) -> Result<(Vec<f64>, DMatrix<f64>, usize), Solv
     let n = asm.len();
     let inv_sqrt_m: DVector<f64> = asm.mass.map(|m| 1.0 / m.sqrt());
     let mut h = asm.stiffness.clone();
-    for j in 0..n {
-        for i in 0..n {
-            h[(i, j)] *= inv_sqrt_m[i] * inv_sqrt_m[j];
+    let s = inv_sqrt_m.as_slice();
+    let flat = h.as_mut_slice();
+    for (j, column) in flat.chunks_exact_mut(n.max(1)).enumerate() {
+        for (h, si) in column.iter_mut().zip(s) {
+            *h *= si * s[j];
         }
     }
     // Exact symmetry, so the eigensolver's result does not depend on rounding in assembly.
     for j in 0..n {
         for i in 0..j {
-            let v = 0.5 * (h[(i, j)] + h[(j, i)]);
-            h[(i, j)] = v;
-            h[(j, i)] = v;
+            let v = 0.5 * (flat[j * n + i] + flat[i * n + j]);
+            flat[j * n + i] = v;
+            flat[i * n + j] = v;
         }
     }
     let eigen = symmetric_eigen(h).ok_or(SolveError::NoConvergence {
@@ -296,10 +298,11 @@ fn natural_modes(asm: &Assembly) -> Result<(Vec<f64>, DMatrix<f64>, usize), Solv
             } else {
                 eigen.eigenvalues[k]
             });
-            shapes.set_column(
-                col,
-                &eigen.eigenvectors.column(k).component_mul(&inv_sqrt_m),
-            );
+            let psi = &eigen.eigenvectors.as_slice()[k * n..(k + 1) * n];
+            let phi = &mut shapes.as_mut_slice()[col * n..(col + 1) * n];
+            for ((phi, psi), s) in phi.iter_mut().zip(psi).zip(inv_sqrt_m.as_slice()) {
+                *phi = psi * s;
+            }
         }
         (lambda, shapes, rigid)
     };
