@@ -184,18 +184,15 @@ impl Modes {
             let is_rigid = i < rigid_count;
             rigid.push(is_rigid);
             omega.push(if is_rigid { 0.0 } else { l.sqrt() });
-            let mut phi = shapes.column(i).clone_owned();
-            fix_sign(&mut phi);
-            shapes.set_column(i, &phi);
+            fix_sign(&mut shapes.as_mut_slice()[i * n..(i + 1) * n]);
         }
 
         let proportional = asm.is_proportional();
         let modal_mass: Vec<f64> = (0..n)
             .map(|i| {
-                shapes
-                    .column(i)
+                shapes.as_slice()[i * n..(i + 1) * n]
                     .iter()
-                    .zip(asm.mass.iter())
+                    .zip(asm.mass.as_slice())
                     .map(|(p, m)| m * p * p)
                     .sum()
             })
@@ -226,27 +223,34 @@ impl Modes {
 /// `Σ_links Σ_r g_r (a_r · φ_i)²` for every mode i: the diagonal of `Φᵀ AᵀGA Φ`, summed link by
 /// link so that a stiff link does not swamp the others' share in rounding.
 fn link_energies(links: &[LinkRows], shapes: &DMatrix<f64>) -> Vec<f64> {
-    // Mode by mode, so that each shape is read down its column.
-    (0..shapes.ncols())
-        .map(|i| {
-            let phi = shapes.column(i);
-            let mut e = 0.0;
-            for link in links {
-                for r in 0..3 {
-                    let g = link.values[r];
-                    if g == 0.0 {
-                        continue;
-                    }
-                    let mut d = 0.0;
-                    for (&k, a) in link.dofs.iter().zip(&link.rows[r]) {
-                        d += a * phi[k];
-                    }
-                    e += g * d * d;
+    // Link by link over all modes at once, each DOF's row of Φ read along memory (a column of
+    // Φᵀ); every mode's sum keeps the order of its terms (links, then components, then DOFs).
+    let modes = shapes.ncols();
+    let mut e = vec![0.0; modes];
+    if links.is_empty() {
+        return e;
+    }
+    let phi_t = shapes.transpose();
+    let mut d = vec![0.0; modes];
+    for link in links {
+        for r in 0..3 {
+            let g = link.values[r];
+            if g == 0.0 {
+                continue;
+            }
+            d.fill(0.0);
+            for (&k, &a) in link.dofs.iter().zip(&link.rows[r]) {
+                let row = &phi_t.as_slice()[k * modes..(k + 1) * modes];
+                for (d, phi) in d.iter_mut().zip(row) {
+                    *d += a * phi;
                 }
             }
-            e
-        })
-        .collect()
+            for (e, d) in e.iter_mut().zip(&d) {
+                *e += g * d * d;
+            }
+        }
+    }
+    e
 }
 
 /// The eigenvalues ω² (ascending, the rigid-body ones first and set to 0), the mass-normalised
@@ -255,17 +259,19 @@ fn natural_modes(asm: &Assembly) -> Result<(Vec<f64>, DMatrix<f64>, usize), Solv
     let n = asm.len();
     let inv_sqrt_m: DVector<f64> = asm.mass.map(|m| 1.0 / m.sqrt());
     let mut h = asm.stiffness.clone();
-    for j in 0..n {
-        for i in 0..n {
-            h[(i, j)] *= inv_sqrt_m[i] * inv_sqrt_m[j];
+    let s = inv_sqrt_m.as_slice();
+    let flat = h.as_mut_slice();
+    for (j, column) in flat.chunks_exact_mut(n.max(1)).enumerate() {
+        for (h, si) in column.iter_mut().zip(s) {
+            *h *= si * s[j];
         }
     }
     // Exact symmetry, so the eigensolver's result does not depend on rounding in assembly.
     for j in 0..n {
         for i in 0..j {
-            let v = 0.5 * (h[(i, j)] + h[(j, i)]);
-            h[(i, j)] = v;
-            h[(j, i)] = v;
+            let v = 0.5 * (flat[j * n + i] + flat[i * n + j]);
+            flat[j * n + i] = v;
+            flat[i * n + j] = v;
         }
     }
     let eigen = symmetric_eigen(h).ok_or(SolveError::NoConvergence {
@@ -292,10 +298,11 @@ fn natural_modes(asm: &Assembly) -> Result<(Vec<f64>, DMatrix<f64>, usize), Solv
             } else {
                 eigen.eigenvalues[k]
             });
-            shapes.set_column(
-                col,
-                &eigen.eigenvectors.column(k).component_mul(&inv_sqrt_m),
-            );
+            let psi = &eigen.eigenvectors.as_slice()[k * n..(k + 1) * n];
+            let phi = &mut shapes.as_mut_slice()[col * n..(col + 1) * n];
+            for ((phi, psi), s) in phi.iter_mut().zip(psi).zip(inv_sqrt_m.as_slice()) {
+                *phi = psi * s;
+            }
         }
         (lambda, shapes, rigid)
     };
@@ -337,8 +344,9 @@ fn natural_modes(asm: &Assembly) -> Result<(Vec<f64>, DMatrix<f64>, usize), Solv
 fn symmetric_eigen(h: DMatrix<f64>) -> Option<SymmetricEigen<f64, nalgebra::Dyn>> {
     let n = h.nrows();
     let evd = faer::MatRef::from_column_major_slice(h.as_slice(), n, n)
-        .self_adjoint_eigen(faer::Side::Lower)
-        .ok()?;
+        .self_adjoint_eigen(faer::Side::Lower);
+    super::avx::clear_upper_state();
+    let evd = evd.ok()?;
     let (values, vectors) = (evd.S().column_vector(), evd.U());
     Some(SymmetricEigen {
         eigenvalues: DVector::from_fn(n, |i, _| values[i]),
@@ -671,12 +679,12 @@ pub(crate) fn rayleigh_damping(omega: f64, rigid: bool, c: f64) -> ModeDamping {
 }
 
 /// Makes the component of largest magnitude positive (the first, if several tie within 1e-9).
-fn fix_sign(phi: &mut DVector<f64>) {
+fn fix_sign(phi: &mut [f64]) {
     let max = phi.iter().fold(0.0f64, |m, v| m.max(v.abs()));
     if let Some(first) = phi.iter().position(|v| v.abs() >= max * (1.0 - 1e-9))
         && phi[first] < 0.0
     {
-        phi.neg_mut();
+        phi.iter_mut().for_each(|v| *v = -*v);
     }
 }
 
