@@ -659,20 +659,12 @@ impl<'a> Harmonic<'a> {
                 let fast = match iz.as_mut() {
                     Some((iz_re, iz_im)) => {
                         let fast = reciprocals(w, wi2, c, iz_re, iz_im);
-                        for k in 0..w.len() {
-                            let p = p0 + p2 * (w[k] * w[k]);
-                            let q = p * C64::new(iz_re[k], iz_im[k]);
-                            (q_re[k], q_im[k]) = (q.re, q.im);
-                        }
+                        modal(w, p0, p2, (iz_re, iz_im), (q_re, q_im));
                         fast
                     }
                     None => {
                         let fast = reciprocals(w, wi2, c, q_re, q_im);
-                        for k in 0..w.len() {
-                            let p = p0 + p2 * (w[k] * w[k]);
-                            let q = p * C64::new(q_re[k], q_im[k]);
-                            (q_re[k], q_im[k]) = (q.re, q.im);
-                        }
+                        modal_in_place(w, p0, p2, q_re, q_im);
                         fast
                     }
                 };
@@ -910,6 +902,28 @@ fn pair(r: usize, k: usize) -> (usize, usize) {
         a += 1;
     }
     (a, a + k - first)
+}
+
+#[cfg(all(target_arch = "wasm32", target_feature = "simd128"))]
+use super::simd::{modal, modal_in_place};
+
+/// `q = (p0 + p2 ω²) z` at each ω of `w` (the modal coordinates from the receptances).
+#[cfg(not(all(target_arch = "wasm32", target_feature = "simd128")))]
+fn modal(w: &[f64], p0: C64, p2: C64, z: (&[f64], &[f64]), q: (&mut [f64], &mut [f64])) {
+    let (zs, qs) = (z.0.iter().zip(z.1), q.0.iter_mut().zip(q.1.iter_mut()));
+    for ((&w, (&zr, &zi)), (qr, qi)) in w.iter().zip(zs).zip(qs) {
+        let v = (p0 + p2 * (w * w)) * C64::new(zr, zi);
+        (*qr, *qi) = (v.re, v.im);
+    }
+}
+
+/// [`modal`] in place: `re`, `im` hold `z` on entry and `q` on return.
+#[cfg(not(all(target_arch = "wasm32", target_feature = "simd128")))]
+fn modal_in_place(w: &[f64], p0: C64, p2: C64, re: &mut [f64], im: &mut [f64]) {
+    for ((&w, r), i) in w.iter().zip(re.iter_mut()).zip(im.iter_mut()) {
+        let v = (p0 + p2 * (w * w)) * C64::new(*r, *i);
+        (*r, *i) = (v.re, v.im);
+    }
 }
 
 /// `1/z` for `z = ω_i² − ω² + iωc` at each ω of `w`, into `re` and `im`, in a loop without

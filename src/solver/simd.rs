@@ -1,5 +1,6 @@
 //! The page's hottest loops with WebAssembly SIMD, two `f64` per instruction: the sweep's
-//! dense product `C = A B`, its modal receptances `1/z` over a block of frequencies, and the
+//! dense product `C = A B`, its modal receptances `1/z` over a block of frequencies and the
+//! modal coordinates `q = (p₀ + p₂ω²)/z` from them, and the
 //! plane rotation of two columns that the QL iteration of the modes ([`super::symeig`])
 //! applies some n² times.
 //!
@@ -10,6 +11,7 @@
 //! four columns of `B`. Only built for wasm32 with `simd128` (the page and its Node tests);
 //! natively faer or nalgebra multiply.
 
+use crate::model::C64;
 use core::arch::wasm32::{
     f64x2_abs, f64x2_add, f64x2_div, f64x2_gt, f64x2_lt, f64x2_max, f64x2_mul, f64x2_neg,
     f64x2_splat, f64x2_sub, i64x2_all_true, v128, v128_and, v128_load, v128_store,
@@ -28,10 +30,15 @@ pub fn product(c: &mut [f64], a: &[f64], b: &[f64], m: usize, k: usize, n: usize
             block(c, a, b, m, k, i, j);
         }
     }
-    // The rows and columns beyond the last whole block, one number at a time.
+    // The columns beyond the last whole block, four rows at a time; then the rows beyond
+    // the last four, one number at a time.
+    for j in cols4..n {
+        for i in (0..rows4).step_by(4) {
+            column(c, a, b, m, k, i, j);
+        }
+    }
     for j in 0..n {
-        let rows = if j < cols4 { rows4..m } else { 0..m };
-        for i in rows {
+        for i in rows4..m {
             let mut sum = 0.0;
             for p in 0..k {
                 sum += a[p * m + i] * b[j * k + p];
@@ -81,6 +88,102 @@ fn block(c: &mut [f64], a: &[f64], b: &[f64], m: usize, k: usize, i: usize, j: u
         unsafe {
             v128_store(out.as_mut_ptr().cast::<v128>(), lo);
             v128_store(out.as_mut_ptr().add(2).cast::<v128>(), hi);
+        }
+    }
+}
+
+/// Rows `i..i + 4` of column `j` of `c` (see [`block`]).
+fn column(c: &mut [f64], a: &[f64], b: &[f64], m: usize, k: usize, i: usize, j: usize) {
+    assert!(i + 4 <= m && a.len() == m * k && (j + 1) * k <= b.len());
+    let z = f64x2_splat(0.0);
+    let (mut lo, mut hi) = (z, z);
+    // SAFETY: as in `block`, for one column of b.
+    unsafe {
+        let (mut pa, pb) = (a.as_ptr().add(i), b.as_ptr().add(j * k));
+        for p in 0..k {
+            let w = f64x2_splat(*pb.add(p));
+            lo = f64x2_add(lo, f64x2_mul(v128_load(pa.cast::<v128>()), w));
+            hi = f64x2_add(hi, f64x2_mul(v128_load(pa.add(2).cast::<v128>()), w));
+            pa = pa.add(m);
+        }
+    }
+    let at = j * m + i;
+    let out = &mut c[at..at + 4];
+    // SAFETY: `out` holds 4 f64, and v128_store writes unaligned.
+    unsafe {
+        v128_store(out.as_mut_ptr().cast::<v128>(), lo);
+        v128_store(out.as_mut_ptr().add(2).cast::<v128>(), hi);
+    }
+}
+
+/// `q = (p0 + p2 ω²) z` at each ω of `w`: the modal coordinates from the receptances `z`
+/// (`z_re`, `z_im`) into `q_re`, `q_im`, with the arithmetic of `C64`'s product (so bit for bit
+/// the scalar loop's).
+pub fn modal(
+    w: &[f64],
+    p0: C64,
+    p2: C64,
+    (z_re, z_im): (&[f64], &[f64]),
+    (q_re, q_im): (&mut [f64], &mut [f64]),
+) {
+    let n = w.len();
+    assert!(z_re.len() >= n && z_im.len() >= n && q_re.len() >= n && q_im.len() >= n);
+    // SAFETY: every slice holds at least n values.
+    unsafe {
+        modal_raw(
+            w,
+            p0,
+            p2,
+            [z_re.as_ptr(), z_im.as_ptr()],
+            [q_re.as_mut_ptr(), q_im.as_mut_ptr()],
+        )
+    }
+}
+
+/// [`modal`] in place: `re`, `im` hold `z` on entry and `q` on return.
+pub fn modal_in_place(w: &[f64], p0: C64, p2: C64, re: &mut [f64], im: &mut [f64]) {
+    let n = w.len();
+    assert!(re.len() >= n && im.len() >= n);
+    let (r, i) = (re.as_mut_ptr(), im.as_mut_ptr());
+    // SAFETY: both hold at least n values; each pair is read before it is written.
+    unsafe { modal_raw(w, p0, p2, [r.cast_const(), i.cast_const()], [r, i]) }
+}
+
+/// # Safety
+/// `z` and `q` point at `w.len()` values each (`q` may be `z`).
+unsafe fn modal_raw(w: &[f64], p0: C64, p2: C64, z: [*const f64; 2], q: [*mut f64; 2]) {
+    let (p0r, p0i) = (f64x2_splat(p0.re), f64x2_splat(p0.im));
+    let (p2r, p2i) = (f64x2_splat(p2.re), f64x2_splat(p2.im));
+    let pairs = w.len() / 2;
+    for p in 0..pairs {
+        let k = 2 * p;
+        // SAFETY: k + 1 < w.len(), within every buffer (the caller's promise).
+        unsafe {
+            let wv = v128_load(w.as_ptr().add(k).cast::<v128>());
+            let w2 = f64x2_mul(wv, wv);
+            let (pr, pi) = (
+                f64x2_add(p0r, f64x2_mul(p2r, w2)),
+                f64x2_add(p0i, f64x2_mul(p2i, w2)),
+            );
+            let zr = v128_load(z[0].add(k).cast::<v128>());
+            let zi = v128_load(z[1].add(k).cast::<v128>());
+            v128_store(
+                q[0].add(k).cast::<v128>(),
+                f64x2_sub(f64x2_mul(pr, zr), f64x2_mul(pi, zi)),
+            );
+            v128_store(
+                q[1].add(k).cast::<v128>(),
+                f64x2_add(f64x2_mul(pr, zi), f64x2_mul(pi, zr)),
+            );
+        }
+    }
+    if w.len() % 2 == 1 {
+        let k = w.len() - 1;
+        // SAFETY: k < w.len().
+        unsafe {
+            let p = p0 + p2 * (w[k] * w[k]);
+            let v = p * C64::new(*z[0].add(k), *z[1].add(k));
+            (*q[0].add(k), *q[1].add(k)) = (v.re, v.im);
         }
     }
 }
@@ -198,6 +301,31 @@ mod tests {
                     assert!(same(im[k], -b * inv), "{} vs {}", im[k], -b * inv);
                 }
                 assert_eq!(fast, want_fast, "{wi2} {c} {n}");
+            }
+        }
+    }
+
+    #[wasm_bindgen_test]
+    fn modal_coordinates_equal_the_complex_product_to_the_bit() {
+        let (p0, p2) = (C64::new(3.0, -1e-3), C64::new(-2e-4, 5e-2));
+        for n in [0, 1, 2, 7, 64] {
+            let w: Vec<f64> = (0..n).map(|i| 0.3 + i as f64 * 1.7).collect();
+            let zr: Vec<f64> = (0..n).map(|i| (i as f64).sin() * 1e-5).collect();
+            let zi: Vec<f64> = (0..n).map(|i| (i as f64).cos() * 1e3).collect();
+            let (mut qr, mut qi) = (vec![0.0; n], vec![0.0; n]);
+            modal(&w, p0, p2, (&zr, &zi), (&mut qr, &mut qi));
+            let (mut ir, mut ii) = (zr.clone(), zi.clone());
+            modal_in_place(&w, p0, p2, &mut ir, &mut ii);
+            for k in 0..n {
+                let want = (p0 + p2 * (w[k] * w[k])) * C64::new(zr[k], zi[k]);
+                assert_eq!(
+                    (qr[k].to_bits(), qi[k].to_bits()),
+                    (want.re.to_bits(), want.im.to_bits())
+                );
+                assert_eq!(
+                    (ir[k].to_bits(), ii[k].to_bits()),
+                    (want.re.to_bits(), want.im.to_bits())
+                );
             }
         }
     }
