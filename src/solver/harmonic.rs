@@ -366,31 +366,44 @@ impl<'a> Harmonic<'a> {
     }
 
     /// `(I + iωG V D⁻¹ Vᵀ)⁻¹ iωG t` for the Woodbury correction, given `s_ab = (V D⁻¹ Vᵀ)_ab`
-    /// (a ≤ b) through `s(a, b)` and `t = V D⁻¹ p`, into `small.rhs`. `false` if the small
+    /// (a ≤ b) through `s(a, b, k)`, k the pair's index (see [`pair`]), and `t = V D⁻¹ p`, into `small.rhs`. `false` if the small
     /// system is singular.
+    ///
+    /// It is solved as `((iωG)⁻¹ + S) y = t`, each row divided by iωg_a: S is symmetric, so
+    /// each pair is read once, and nothing is scaled. The row sizes are those of the rows
+    /// `I + iωG S` divided by |ωg_a| (each row's terms `1` and `iωg s`), so the scaled rows
+    /// that choose the pivots and judge singularity are the same up to a unit factor.
     fn woodbury_core(
         &self,
         omega: f64,
-        s: impl Fn(usize, usize) -> C64,
+        s: impl Fn(usize, usize, usize) -> C64,
         t: impl Fn(usize) -> C64,
         small: &mut SmallSystem,
     ) -> bool {
         let r = self.g.len();
-        let iw = C64::new(0.0, omega);
         let SmallSystem { system, rhs, size } = small;
         for a in 0..r {
-            let scale = iw * self.g[a];
-            rhs[a] = scale * t(a);
-            // The row's size: that of its terms, 1 and iωg s, before they cancel (the larger
-            // component of each, which is within √2 of its modulus).
-            let mut largest = 1.0f64;
-            for b in 0..r {
-                let e = scale * s(a.min(b), a.max(b));
-                largest = largest.max(e.re.abs().max(e.im.abs()));
-                system[a * r + b] = e;
+            // 1/(iωg) = −i/(ωg); the row's term "1", divided by ωg.
+            let inv = 1.0 / (omega * self.g[a]);
+            size[a] = inv.abs();
+            rhs[a] = t(a);
+            system[a * r + a] = C64::new(0.0, -inv);
+        }
+        let mut pair = 0;
+        for a in 0..r {
+            for b in a..r {
+                let e = s(a, b, pair);
+                pair += 1;
+                let big = larger(e.re.abs(), e.im.abs());
+                size[a] = larger(size[a], big);
+                size[b] = larger(size[b], big);
+                if a == b {
+                    system[a * r + a] += e;
+                } else {
+                    system[a * r + b] = e;
+                    system[b * r + a] = e;
+                }
             }
-            size[a] = largest;
-            system[a * r + a] += 1.0;
         }
         solve_small(system, rhs, size, r)
     }
@@ -416,7 +429,7 @@ impl<'a> Harmonic<'a> {
             return true;
         }
         let v = &self.v;
-        let s = |a: usize, b: usize| -> C64 {
+        let s = |a: usize, b: usize, _: usize| -> C64 {
             (0..n).map(|i| inv_z[i] * (v[(a, i)] * v[(b, i)])).sum()
         };
         let t = |a: usize| -> C64 { (0..n).map(|i| q[i] * v[(a, i)]).sum() };
@@ -754,7 +767,7 @@ impl<'a> Harmonic<'a> {
         products_t: &DMatrix<f64>,
         v_t: &DMatrix<f64>,
     ) {
-        let (n, r, block) = (self.modes.len(), self.g.len(), b.block);
+        let (n, block) = (self.modes.len(), b.block);
         product(&mut b.st, &b.izt, products_t);
         product(&mut b.tt, &b.qt, v_t);
         b.ywt.fill(0.0);
@@ -764,15 +777,16 @@ impl<'a> Harmonic<'a> {
             if omega == 0.0 || direct[col] {
                 continue;
             }
-            let s = |a: usize, c: usize| {
-                let at = pair_index(r, a, c) * 2 * block + k;
+            let s = |_: usize, _: usize, pair: usize| {
+                let at = pair * 2 * block + k;
                 C64::new(ss[at], ss[at + block])
             };
             let t = |a: usize| C64::new(ts[a * 2 * block + k], ts[a * 2 * block + block + k]);
             if self.woodbury_core(omega, s, t, &mut b.small) {
+                let ys = b.ywt.as_mut_slice();
                 for (a, y) in b.small.rhs.iter().enumerate() {
-                    b.ywt[(k, a)] = y.re;
-                    b.ywt[(block + k, a)] = y.im;
+                    ys[a * 2 * block + k] = y.re;
+                    ys[a * 2 * block + block + k] = y.im;
                 }
             } else {
                 // A singular capacitance matrix: that frequency is solved directly.
@@ -782,14 +796,16 @@ impl<'a> Harmonic<'a> {
         product(&mut b.wt, &b.ywt, &self.v);
         let (z, w) = (b.izt.as_slice(), b.wt.as_slice());
         let q = b.qt.as_mut_slice();
+        let len = cols.len();
         for i in (0..n).filter(|&i| self.coupled[i]) {
-            let base = i * 2 * block;
-            for k in 0..cols.len() {
-                let (zr, zi) = (z[base + k], z[base + block + k]);
-                let (wr, wi) = (w[base + k], w[base + block + k]);
-                q[base + k] -= zr * wr - zi * wi;
-                q[base + block + k] -= zr * wi + zi * wr;
-            }
+            let column = i * 2 * block..(i + 1) * 2 * block;
+            let (q_re, q_im) = q[column.clone()].split_at_mut(block);
+            let (z, w) = (z[column.clone()].split_at(block), w[column].split_at(block));
+            sub_products(
+                (&mut q_re[..len], &mut q_im[..len]),
+                (&z.0[..len], &z.1[..len]),
+                (&w.0[..len], &w.1[..len]),
+            );
         }
     }
 }
@@ -888,12 +904,8 @@ impl SmallSystem {
     }
 }
 
-/// The index of the pair (a, b), a ≤ b, among the r (r + 1) / 2 pairs in row order.
-fn pair_index(r: usize, a: usize, b: usize) -> usize {
-    a * r - a * (a + 1) / 2 + b
-}
-
-/// The pair (a, b) of index k (see [`pair_index`]).
+/// The pair (a, b), a ≤ b, of index k among the r (r + 1) / 2 pairs in row order: (0, 0),
+/// (0, 1), …, (0, r − 1), (1, 1), …, the order in which [`Harmonic::woodbury_core`] reads them.
 fn pair(r: usize, k: usize) -> (usize, usize) {
     let mut a = 0;
     let mut first = 0;
@@ -906,6 +918,19 @@ fn pair(r: usize, k: usize) -> (usize, usize) {
 
 #[cfg(all(target_arch = "wasm32", target_feature = "simd128"))]
 use super::simd::{modal, modal_in_place};
+
+/// `q −= z w` entry by entry, for complex numbers stored as their real and imaginary parts.
+#[cfg(not(all(target_arch = "wasm32", target_feature = "simd128")))]
+fn sub_products(q: (&mut [f64], &mut [f64]), z: (&[f64], &[f64]), w: (&[f64], &[f64])) {
+    for k in 0..q.0.len() {
+        let (zr, zi, wr, wi) = (z.0[k], z.1[k], w.0[k], w.1[k]);
+        q.0[k] -= zr * wr - zi * wi;
+        q.1[k] -= zr * wi + zi * wr;
+    }
+}
+
+#[cfg(all(target_arch = "wasm32", target_feature = "simd128"))]
+use super::simd::sub_products;
 
 /// `q = (p0 + p2 ω²) z` at each ω of `w` (the modal coordinates from the receptances).
 #[cfg(not(all(target_arch = "wasm32", target_feature = "simd128")))]
@@ -953,6 +978,12 @@ fn reciprocals(w: &[f64], wi2: f64, c: f64, re: &mut [f64], im: &mut [f64]) -> b
     fast
 }
 
+/// The larger of `a` and `b`, where neither is NaN, as a comparison: in the page `f64::max`
+/// (which ignores a NaN) is a call into the runtime, and this runs some 10⁵ times per sweep.
+fn larger(a: f64, b: f64) -> f64 {
+    if b > a { b } else { a }
+}
+
 /// `|z| ≤ bound`, as `z.norm() <= bound` decides it, without the square root where the larger
 /// component already decides (`max ≤ |z| ≤ |re| + |im|`).
 fn within(z: C64, bound: f64) -> bool {
@@ -966,6 +997,17 @@ fn within(z: C64, bound: f64) -> bool {
         z.norm() <= bound
     }
 }
+
+/// `row −= f · pivot`, entry by entry.
+#[cfg(not(all(target_arch = "wasm32", target_feature = "simd128")))]
+fn sub_scaled(row: &mut [C64], pivot: &[C64], f: C64) {
+    for (x, &u) in row.iter_mut().zip(pivot) {
+        *x -= f * u;
+    }
+}
+
+#[cfg(all(target_arch = "wasm32", target_feature = "simd128"))]
+use super::simd::sub_scaled;
 
 /// Solves the r × r complex system `m x = b` (row-major `m`; `b` becomes `x`) by Gaussian
 /// elimination with partial pivoting, each row i first divided by `row_size[i]`, the size of
@@ -1004,15 +1046,16 @@ fn solve_small(m: &mut [C64], b: &mut [C64], row_size: &[f64], r: usize) -> bool
             b.swap(k, p);
         }
         let inv = m[k * r + k].inv();
+        let (above, below) = m.split_at_mut((k + 1) * r);
+        let pivot = &above[k * r + k + 1..];
         for i in k + 1..r {
-            let f = m[i * r + k] * inv;
+            let row = &mut below[(i - k - 1) * r..(i - k) * r];
+            let f = row[k] * inv;
             if f == C64::new(0.0, 0.0) {
                 continue;
             }
-            for j in k..r {
-                let u = m[k * r + j];
-                m[i * r + j] -= f * u;
-            }
+            // Column k is left as it is: nothing reads it again.
+            sub_scaled(&mut row[k + 1..], pivot, f);
             let bk = b[k];
             b[i] -= f * bk;
         }

@@ -1,8 +1,9 @@
 //! The page's hottest loops with WebAssembly SIMD, two `f64` per instruction: the sweep's
 //! dense product `C = A B`, its modal receptances `1/z` over a block of frequencies and the
-//! modal coordinates `q = (p₀ + p₂ω²)/z` from them, and the
-//! plane rotation of two columns that the QL iteration of the modes ([`super::symeig`])
-//! applies some n² times.
+//! modal coordinates `q = (p₀ + p₂ω²)/z` from them, the Woodbury correction `q −= z w` and
+//! the row updates of its small complex solves; and for the modes ([`super::symeig`]) the
+//! column kernels of the Householder reduction and the plane rotation of two columns that the
+//! QL iteration applies some n² times.
 //!
 //! The page is optimised for size, where the compiler vectorises nothing and nalgebra's
 //! product runs matrixmultiply's portable 4 × 4 kernel one number at a time; with dashpots
@@ -13,8 +14,9 @@
 
 use crate::model::C64;
 use core::arch::wasm32::{
-    f64x2_abs, f64x2_add, f64x2_div, f64x2_gt, f64x2_lt, f64x2_max, f64x2_mul, f64x2_neg,
-    f64x2_splat, f64x2_sub, i64x2_all_true, v128, v128_and, v128_load, v128_store,
+    f64x2_abs, f64x2_add, f64x2_div, f64x2_extract_lane, f64x2_gt, f64x2_lt, f64x2_max, f64x2_mul,
+    f64x2_neg, f64x2_splat, f64x2_sub, i64x2_all_true, i64x2_shuffle, v128, v128_and, v128_load,
+    v128_store,
 };
 
 /// `c = a b` for column-major `a` (`m × k`), `b` (`k × n`) and `c` (`m × n`).
@@ -186,6 +188,147 @@ unsafe fn modal_raw(w: &[f64], p0: C64, p2: C64, z: [*const f64; 2], q: [*mut f6
             (*q[0].add(k), *q[1].add(k)) = (v.re, v.im);
         }
     }
+}
+
+/// `row −= f · pivot` for rows of complex numbers, one number per instruction: with
+/// `u = (a, b)`, `f u = (Re f) (a, b) + (−Im f, Im f) (b, a)`, to the bit the scalar product.
+pub fn sub_scaled(row: &mut [C64], pivot: &[C64], f: C64) {
+    assert_eq!(row.len(), pivot.len(), "two rows of one system");
+    let (re, im) = (f64x2_splat(f.re), f64x2_mul(f64x2_splat(f.im), signs()));
+    for j in 0..row.len() {
+        // SAFETY: j is in bounds of both; a C64 is two f64 (re, im), 16 bytes; unaligned.
+        unsafe {
+            let (x, u) = (
+                row.as_mut_ptr().add(j).cast::<v128>(),
+                pivot.as_ptr().add(j),
+            );
+            let u = v128_load(u.cast::<v128>());
+            let swapped = i64x2_shuffle::<1, 0>(u, u);
+            let fu = f64x2_add(f64x2_mul(re, u), f64x2_mul(im, swapped));
+            v128_store(x, f64x2_sub(v128_load(x), fu));
+        }
+    }
+}
+
+/// `Σ x_k y_k` over two partial sums (even and odd k), added at the end.
+pub fn dot(x: &[f64], y: &[f64]) -> f64 {
+    let n = x.len().min(y.len());
+    let mut acc = f64x2_splat(0.0);
+    for p in 0..n / 2 {
+        // SAFETY: entries 2p and 2p + 1 exist in both (p < n / 2); unaligned loads.
+        unsafe {
+            let (a, b) = (x.as_ptr().add(2 * p), y.as_ptr().add(2 * p));
+            acc = f64x2_add(acc, f64x2_mul(v128_load(a.cast()), v128_load(b.cast())));
+        }
+    }
+    let mut sum = f64x2_extract_lane::<0>(acc) + f64x2_extract_lane::<1>(acc);
+    if n % 2 == 1 {
+        sum += x[n - 1] * y[n - 1];
+    }
+    sum
+}
+
+/// [`dot`] of `x` and `y`, and `z_k += x_k a` in the same pass over `x`.
+pub fn dot_and_axpy(x: &[f64], y: &[f64], z: &mut [f64], a: f64) -> f64 {
+    assert!(
+        x.len() == y.len() && x.len() == z.len(),
+        "three equally long columns"
+    );
+    let n = x.len();
+    let (mut acc, av) = (f64x2_splat(0.0), f64x2_splat(a));
+    for p in 0..n / 2 {
+        // SAFETY: entries 2p and 2p + 1 exist in all three (p < n / 2); unaligned.
+        unsafe {
+            let xv = v128_load(x.as_ptr().add(2 * p).cast());
+            let yv = v128_load(y.as_ptr().add(2 * p).cast());
+            let zp = z.as_mut_ptr().add(2 * p).cast::<v128>();
+            acc = f64x2_add(acc, f64x2_mul(xv, yv));
+            v128_store(zp, f64x2_add(v128_load(zp), f64x2_mul(xv, av)));
+        }
+    }
+    let mut sum = f64x2_extract_lane::<0>(acc) + f64x2_extract_lane::<1>(acc);
+    if n % 2 == 1 {
+        sum += x[n - 1] * y[n - 1];
+        z[n - 1] += x[n - 1] * a;
+    }
+    sum
+}
+
+/// `y_k −= a x_k + b z_k`.
+pub fn sub_scaled_pair(y: &mut [f64], a: f64, x: &[f64], b: f64, z: &[f64]) {
+    assert!(
+        x.len() == y.len() && x.len() == z.len(),
+        "three equally long columns"
+    );
+    let n = y.len();
+    let (av, bv) = (f64x2_splat(a), f64x2_splat(b));
+    for p in 0..n / 2 {
+        // SAFETY: entries 2p and 2p + 1 exist in all three (p < n / 2); unaligned.
+        unsafe {
+            let yp = y.as_mut_ptr().add(2 * p).cast::<v128>();
+            let xv = v128_load(x.as_ptr().add(2 * p).cast());
+            let zv = v128_load(z.as_ptr().add(2 * p).cast());
+            let t = f64x2_add(f64x2_mul(av, xv), f64x2_mul(bv, zv));
+            v128_store(yp, f64x2_sub(v128_load(yp), t));
+        }
+    }
+    if n % 2 == 1 {
+        y[n - 1] -= a * x[n - 1] + b * z[n - 1];
+    }
+}
+
+/// `y_k −= a x_k`.
+pub fn sub_scaled_real(y: &mut [f64], a: f64, x: &[f64]) {
+    assert_eq!(x.len(), y.len(), "two equally long columns");
+    let n = y.len();
+    let av = f64x2_splat(a);
+    for p in 0..n / 2 {
+        // SAFETY: entries 2p and 2p + 1 exist in both (p < n / 2); unaligned.
+        unsafe {
+            let yp = y.as_mut_ptr().add(2 * p).cast::<v128>();
+            let xv = v128_load(x.as_ptr().add(2 * p).cast());
+            v128_store(yp, f64x2_sub(v128_load(yp), f64x2_mul(av, xv)));
+        }
+    }
+    if n % 2 == 1 {
+        y[n - 1] -= a * x[n - 1];
+    }
+}
+
+/// `q −= z w` for complex numbers stored as real and imaginary parts (two numbers at a time),
+/// to the bit the scalar `harmonic::sub_products`.
+pub fn sub_products(q: (&mut [f64], &mut [f64]), z: (&[f64], &[f64]), w: (&[f64], &[f64])) {
+    let n = q.0.len();
+    assert!(
+        q.1.len() == n && z.0.len() == n && z.1.len() == n && w.0.len() == n && w.1.len() == n,
+        "six equally long columns"
+    );
+    for p in 0..n / 2 {
+        // SAFETY: entries 2p and 2p + 1 exist in all six (p < n / 2); unaligned.
+        unsafe {
+            let at = |s: &[f64]| v128_load(s.as_ptr().add(2 * p).cast());
+            let (zr, zi, wr, wi) = (at(z.0), at(z.1), at(w.0), at(w.1));
+            let (qr, qi) = (
+                q.0.as_mut_ptr().add(2 * p).cast(),
+                q.1.as_mut_ptr().add(2 * p).cast(),
+            );
+            let re = f64x2_sub(f64x2_mul(zr, wr), f64x2_mul(zi, wi));
+            let im = f64x2_add(f64x2_mul(zr, wi), f64x2_mul(zi, wr));
+            v128_store(qr, f64x2_sub(v128_load(qr), re));
+            v128_store(qi, f64x2_sub(v128_load(qi), im));
+        }
+    }
+    if n % 2 == 1 {
+        let k = n - 1;
+        let (zr, zi, wr, wi) = (z.0[k], z.1[k], w.0[k], w.1[k]);
+        q.0[k] -= zr * wr - zi * wi;
+        q.1[k] -= zr * wi + zi * wr;
+    }
+}
+
+/// `(−1, 1)`.
+fn signs() -> v128 {
+    core::arch::wasm32::f64x2(-1.0, 1.0)
 }
 
 /// The rotation `(x, y) ← (c x − s y, s x + c y)` of each row of two equally long columns.

@@ -28,6 +28,40 @@ fn rotate(x: &mut [f64], y: &mut [f64], c: f64, s: f64) {
     }
 }
 
+/// The reduction's column kernels (in the page with SIMD): `Σ x_k y_k`, and with it
+/// `z_k += x_k a`; `y_k −= a x_k + b z_k`; `y_k −= a x_k`.
+#[cfg(all(target_arch = "wasm32", target_feature = "simd128"))]
+use super::simd::{dot, dot_and_axpy, sub_scaled_pair, sub_scaled_real};
+
+#[cfg(not(all(target_arch = "wasm32", target_feature = "simd128")))]
+fn dot(x: &[f64], y: &[f64]) -> f64 {
+    x.iter().zip(y).map(|(a, b)| a * b).sum()
+}
+
+#[cfg(not(all(target_arch = "wasm32", target_feature = "simd128")))]
+fn dot_and_axpy(x: &[f64], y: &[f64], z: &mut [f64], a: f64) -> f64 {
+    let mut sum = 0.0;
+    for ((&x, &y), z) in x.iter().zip(y).zip(z.iter_mut()) {
+        sum += x * y;
+        *z += x * a;
+    }
+    sum
+}
+
+#[cfg(not(all(target_arch = "wasm32", target_feature = "simd128")))]
+fn sub_scaled_pair(y: &mut [f64], a: f64, x: &[f64], b: f64, z: &[f64]) {
+    for ((y, &x), &z) in y.iter_mut().zip(x).zip(z) {
+        *y -= a * x + b * z;
+    }
+}
+
+#[cfg(not(all(target_arch = "wasm32", target_feature = "simd128")))]
+fn sub_scaled_real(y: &mut [f64], a: f64, x: &[f64]) {
+    for (y, &x) in y.iter_mut().zip(x) {
+        *y -= a * x;
+    }
+}
+
 /// At most this many QL iterations per eigenvalue (LAPACK allows 30); two or three suffice.
 const MAX_ITERATIONS: usize = 30;
 
@@ -103,10 +137,7 @@ fn tridiagonalise(v: &mut [f64], d: &mut [f64], e: &mut [f64], n: usize) {
                 v[at(j, i)] = f;
                 g = e[j] + v[at(j, j)] * f;
                 let column = &v[at(j + 1, j)..at(i, j)];
-                for (k, &vkj) in (j + 1..i).zip(column) {
-                    g += vkj * d[k];
-                    e[k] += vkj * f;
-                }
+                g += dot_and_axpy(column, &d[j + 1..i], &mut e[j + 1..i], f);
                 e[j] = g;
             }
             f = 0.0;
@@ -120,10 +151,7 @@ fn tridiagonalise(v: &mut [f64], d: &mut [f64], e: &mut [f64], n: usize) {
             }
             for j in 0..i {
                 let (f, g) = (d[j], e[j]);
-                let column = &mut v[at(j, j)..at(i, j)];
-                for (k, vkj) in (j..i).zip(column) {
-                    *vkj -= f * e[k] + g * d[k];
-                }
+                sub_scaled_pair(&mut v[at(j, j)..at(i, j)], f, &e[j..i], g, &d[j..i]);
                 d[j] = v[at(i - 1, j)];
                 v[at(i, j)] = 0.0;
             }
@@ -143,10 +171,8 @@ fn tridiagonalise(v: &mut [f64], d: &mut [f64], e: &mut [f64], n: usize) {
             }
             for j in 0..=i {
                 let column = &mut left[j * n..j * n + i + 1];
-                let g: f64 = next.iter().zip(column.iter()).map(|(a, b)| a * b).sum();
-                for (x, dk) in column.iter_mut().zip(&d[..=i]) {
-                    *x -= g * dk;
-                }
+                let g = dot(next, column);
+                sub_scaled_real(column, g, &d[..=i]);
             }
         }
         v[(i + 1) * n..(i + 1) * n + i + 1].fill(0.0);
@@ -188,7 +214,7 @@ fn ql(v: &mut [f64], d: &mut [f64], e: &mut [f64], n: usize) -> Option<()> {
             // Wilkinson's shift from the leading 2 × 2 block.
             let g = d[l];
             let mut p = (d[l + 1] - g) / (2.0 * e[l]);
-            let mut r = p.hypot(1.0);
+            let mut r = hypot(p, 1.0);
             if p < 0.0 {
                 r = -r;
             }
@@ -211,7 +237,7 @@ fn ql(v: &mut [f64], d: &mut [f64], e: &mut [f64], n: usize) -> Option<()> {
                 s2 = s;
                 let g = c * e[i];
                 h = c * p;
-                r = p.hypot(e[i]);
+                r = hypot(p, e[i]);
                 e[i + 1] = s * r;
                 s = e[i] / r;
                 c = p / r;
@@ -231,6 +257,25 @@ fn ql(v: &mut [f64], d: &mut [f64], e: &mut [f64], n: usize) -> Option<()> {
         e[l] = 0.0;
     }
     Some(())
+}
+
+/// `√(a² + b²)` without overflow or underflow, as `f64::hypot` to within an ulp or two: the
+/// plain formula where the squares are safely in range, else LAPACK's `dlapy2` scaling. The
+/// QL sweep takes one per rotation, and in the page `f64::hypot` is a slow call into the
+/// runtime's software version.
+fn hypot(a: f64, b: f64) -> f64 {
+    let (x, y) = (a.abs(), b.abs());
+    let (big, small) = if x >= y { (x, y) } else { (y, x) };
+    if big > 1e-150 && big < 1e150 {
+        // small² may underflow only where it is below big² by far more than an ulp.
+        (a * a + b * b).sqrt()
+    } else if big > 0.0 && big.is_finite() {
+        let q = small / big;
+        big * (1.0 + q * q).sqrt()
+    } else {
+        // 0, an infinity or a NaN.
+        a.hypot(b)
+    }
 }
 
 #[cfg(test)]
@@ -255,6 +300,30 @@ mod tests {
             * DMatrix::from_diagonal(&nalgebra::DVector::from_vec(values.clone()))
             * q.transpose();
         (0.5 * (&a + a.transpose()), values)
+    }
+
+    /// The QL sweep's `hypot` against the standard library's, across the whole range of
+    /// doubles (subnormal to near overflow, and the special values).
+    #[test]
+    fn hypot_matches_the_standard_library() {
+        let sizes = [
+            0.0, 5e-324, 1e-310, 1e-200, 1e-151, 1e-150, 1e-100, 1e-8, 0.3, 1.0, 7.5, 1e8, 1e100,
+            1e150, 1e151, 1e200, 1e307, 1.7e308,
+        ];
+        for &a in &sizes {
+            for &b in &sizes {
+                for (x, y) in [(a, b), (-a, b), (a, -b)] {
+                    let (got, want) = (hypot(x, y), x.hypot(y));
+                    assert!(
+                        got == want
+                            || (got - want).abs() <= (2.0 * f64::EPSILON * want).max(1e-323),
+                        "hypot({x:e}, {y:e}) = {got:e}, the standard library's {want:e}"
+                    );
+                }
+            }
+        }
+        assert_eq!(hypot(f64::INFINITY, f64::NAN), f64::INFINITY);
+        assert!(hypot(f64::NAN, 1.0).is_nan());
     }
 
     fn check(a: &DMatrix<f64>, tolerance: f64) -> Vec<f64> {
