@@ -98,6 +98,15 @@ test("the 500-body chain: analysed in the worker, input answered meanwhile, a ne
     return (window.__damperlab.frames || 0) - before;
   });
   console.log(`500-body chain: then the mode animates at ${(frames / 2).toFixed(1)} frames/s`);
+  // The Method view's modal matrices would be products of 1500 × 1500 matrices (6 s in the
+  // page): it says that instead, and the page goes on answering.
+  await page.evaluate(() => { window.__longTasks = []; });
+  await page.click("#glass-method");
+  const note = await page.waitForSelector("#method-too-large", { timeout: 10000 });
+  assert.match(await note.textContent(), /1500 DOFs.*up to 150.*damperlab matrices/s);
+  await page.waitForTimeout(500);
+  const methodTask = await page.evaluate(() => Math.max(0, ...window.__longTasks));
+  console.log(`500-body chain: opening the Method view, longest task ${methodTask.toFixed(0)} ms`);
   assert.deepEqual(errors, []);
 });
 

@@ -42,6 +42,11 @@ enum View {
     Periodic,
 }
 
+/// The largest models (DOFs) whose Method view the page computes: its modal matrices are
+/// products of n × n matrices, about 0.1 s at 150 DOFs in the page and 6 s at 1500, so above
+/// the size the page analyses live ([`super::worker::LIVE_DOFS`]) the view says so instead.
+const METHOD_DOFS: usize = super::worker::LIVE_DOFS;
+
 /// What the views keep between renders.
 #[derive(Default)]
 struct Ui {
@@ -103,7 +108,7 @@ pub fn GlassBox(props: &Props) -> Html {
         let r = r.clone();
         use_memo((view == Some(View::Method), revision), move |(on, _)| {
             let a = r.analysis.as_ref().as_ref().ok().filter(|_| *on)?;
-            (!a.assembly.is_empty())
+            (!a.assembly.is_empty() && a.assembly.len() <= METHOD_DOFS)
                 .then(|| Rc::new(MethodSteps::new(&r.model, &a.assembly, &a.modes)))
         })
     };
@@ -170,6 +175,21 @@ pub fn GlassBox(props: &Props) -> Html {
                             cursor_hz: r.excitation_hz,
                         };
                         parts = markup::method(&input, &mut u.windows);
+                    }
+                    None if a.assembly.len() > METHOD_DOFS => {
+                        out.push_str("<p class=\"muted\" id=\"method-too-large\">");
+                        markup::escape(
+                            &mut out,
+                            &format!(
+                                "This model has {} DOFs: the page works through the method step \
+                                 by step for models of up to {METHOD_DOFS}, as the products of its \
+                                 n × n matrices would hold up the page (they grow as n³). \
+                                 `damperlab matrices` on the command line prints M, A, G, \
+                                 K = AᵀGA and C of any model.",
+                                a.assembly.len()
+                            ),
+                        );
+                        out.push_str("</p>");
                     }
                     None => failed(&mut out, "No matrices: the model has no degree of freedom."),
                 },
