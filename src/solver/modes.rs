@@ -693,10 +693,7 @@ fn fix_sign(phi: &mut [f64]) {
 /// `"tmd x + block rz"`; rigid-body modes are prefixed `rigid:`.
 pub fn describe(asm: &Assembly, modes: &Modes, i: usize) -> String {
     let phi = modes.shape(i);
-    let mut shares: Vec<(f64, usize)> = (0..asm.len())
-        .map(|k| (asm.mass[k] * phi[k] * phi[k], k))
-        .collect();
-    crate::sort::by_key(&mut shares, |s| -s.0);
+    let shares = largest_three((0..asm.len()).map(|k| asm.mass[k] * phi[k] * phi[k]));
     let words: Vec<String> = shares
         .iter()
         .enumerate()
@@ -718,10 +715,56 @@ pub fn describe(asm: &Assembly, modes: &Modes, i: usize) -> String {
     }
 }
 
+/// The three largest values with their indices, largest first, equal values in index order
+/// (in `f64::total_cmp`'s order): what a stable descending sort of them all begins with, by
+/// one scan, as the mode table describes every mode (1500 of them for the 500-body chain).
+fn largest_three(values: impl Iterator<Item = f64>) -> Vec<(f64, usize)> {
+    let mut top: Vec<(f64, usize)> = Vec::with_capacity(4);
+    for (k, v) in values.enumerate() {
+        let at = top
+            .iter()
+            .position(|t| (-v).total_cmp(&-t.0).is_lt())
+            .unwrap_or(top.len());
+        if at < 3 {
+            top.insert(at, (v, k));
+            top.truncate(3);
+        }
+    }
+    top
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::model::Model;
+
+    /// The scan gives what the stable descending sort of all values begins with, ties and
+    /// all, for lists shorter and longer than three.
+    #[test]
+    fn largest_three_is_the_start_of_a_stable_descending_sort() {
+        let mut state = 7u64;
+        let mut next = move || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            state
+        };
+        for len in 0..40 {
+            for _ in 0..20 {
+                // Few distinct values, so that ties are common.
+                let values: Vec<f64> = (0..len).map(|_| (next() % 5) as f64 * 0.25).collect();
+                let mut sorted: Vec<(f64, usize)> = values
+                    .iter()
+                    .copied()
+                    .enumerate()
+                    .map(|(k, v)| (v, k))
+                    .collect();
+                crate::sort::by_key(&mut sorted, |s| -s.0);
+                sorted.truncate(3);
+                assert_eq!(largest_three(values.iter().copied()), sorted, "{values:?}");
+            }
+        }
+    }
 
     fn free_model() -> Model {
         Model::from_json(
