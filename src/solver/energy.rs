@@ -130,65 +130,38 @@ impl Energy {
     pub fn new(model: &Model, asm: &Assembly, modes: &Modes) -> Energy {
         let n = modes.len();
         let groups = frequency_groups(modes);
-        // Per mode, before averaging: (b_{s,c}·φ)² for every spring, and the kinetic terms.
-        let mut deformation: Vec<Vec<[f64; 3]>> = Vec::with_capacity(n);
-        let mut kinetic: Vec<Vec<[f64; 3]>> = Vec::with_capacity(n);
-        for i in 0..n {
-            let phi = modes.shape(i);
-            deformation.push(
-                asm.spring_rows
-                    .iter()
-                    .map(|link| {
-                        let mut d = [0.0; 3];
-                        for (c, slot) in d.iter_mut().enumerate() {
-                            let b: f64 = link
-                                .dofs
-                                .iter()
-                                .zip(&link.rows[c])
-                                .map(|(&k, a)| a * phi[k])
-                                .sum();
-                            *slot = b * b;
-                        }
-                        d
-                    })
-                    .collect(),
-            );
-            let phi: Vec<f64> = phi.iter().copied().collect();
-            kinetic.push(
-                model
-                    .bodies
-                    .iter()
-                    .enumerate()
-                    .map(|(j, body)| {
-                        let [u, v, theta] = asm.dofs.body_motion(j, &phi);
-                        [
-                            body.mass * u * u,
-                            body.mass * v * v,
-                            body.inertia * theta * theta,
-                        ]
-                    })
-                    .collect(),
-            );
-        }
-
         let mut result = Vec::with_capacity(n);
         for group in &groups {
             let size = group.len() as f64;
-            let average = |per_mode: &[Vec<[f64; 3]>], count: usize| -> Vec<[f64; 3]> {
-                (0..count)
-                    .map(|s| {
-                        let mut sum = [0.0; 3];
-                        for per in &per_mode[group.clone()] {
-                            for c in 0..3 {
-                                sum[c] += per[s][c];
-                            }
-                        }
-                        sum.map(|v| v / size)
-                    })
-                    .collect()
-            };
-            let d = average(&deformation, asm.spring_rows.len());
-            let t = average(&kinetic, model.bodies.len());
+            // The group's average of each spring's (b_{s,c}·φ)² and of each body's kinetic
+            // terms, summed mode by mode in the group's order (no per-mode copies: the
+            // 500-body chain has 1500 modes of 500 springs and bodies each).
+            let mut d = vec![[0.0; 3]; asm.spring_rows.len()];
+            let mut t = vec![[0.0; 3]; model.bodies.len()];
+            for i in group.clone() {
+                let phi = modes.shape(i);
+                let phi = phi.as_slice();
+                for (sum, link) in d.iter_mut().zip(&asm.spring_rows) {
+                    for (c, slot) in sum.iter_mut().enumerate() {
+                        let b: f64 = link
+                            .dofs
+                            .iter()
+                            .zip(&link.rows[c])
+                            .map(|(&k, a)| a * phi[k])
+                            .sum();
+                        *slot += b * b;
+                    }
+                }
+                for ((j, body), sum) in model.bodies.iter().enumerate().zip(t.iter_mut()) {
+                    let [u, v, theta] = asm.dofs.body_motion(j, phi);
+                    sum[0] += body.mass * u * u;
+                    sum[1] += body.mass * v * v;
+                    sum[2] += body.inertia * theta * theta;
+                }
+            }
+            for sum in d.iter_mut().chain(t.iter_mut()) {
+                *sum = sum.map(|v| v / size);
+            }
             let t_total: f64 = t.iter().flatten().sum();
             let bodies: Vec<[f64; 3]> = t
                 .iter()
