@@ -191,7 +191,9 @@ impl Energy {
                         .collect()
                 })
             };
-            for i in group.clone() {
+            // Each mode of a repeated frequency gets the group's shares; the last takes them.
+            let last = group.end - 1;
+            for i in group.start..last {
                 result.push(ModeEnergy {
                     frequency_hz: modes.frequency_hz(i),
                     springs: springs.clone(),
@@ -199,6 +201,12 @@ impl Energy {
                     group: group.clone(),
                 });
             }
+            result.push(ModeEnergy {
+                frequency_hz: modes.frequency_hz(last),
+                springs,
+                bodies,
+                group: group.clone(),
+            });
         }
         Energy {
             modes: result,
