@@ -8,7 +8,10 @@
 mod common;
 
 use damperlab::catalog;
-use damperlab::export::matrices::{Matrices, matlab_script, matrices_csv, numpy_script};
+use damperlab::export::matrices::{Matrices, matlab_script, matrices_csv};
+// Run by Python, natively only.
+#[cfg(not(target_arch = "wasm32"))]
+use damperlab::export::matrices::numpy_script;
 use damperlab::export::response::{Series, response_csv};
 use damperlab::model::{Axis, Model};
 use damperlab::solver::{Analysis, Method, Quantity};

@@ -363,14 +363,14 @@ pub fn mode_damping(asm: &Assembly, modes: &Modes) -> Result<Vec<ModeDamping>, S
     Ok(damped_poles(asm, modes)?.mode_damping(modes))
 }
 
-#[cfg(test)]
+// Natively only: the page does not link faer.
+#[cfg(all(test, not(target_arch = "wasm32")))]
 mod tests {
     use super::*;
     use crate::model::Model;
 
     /// faer's eigenvalues (used natively for large state matrices) are the same set as
     /// [`super::super::hqr`]'s, on a chain's state matrix with dashpots.
-    #[cfg(not(target_arch = "wasm32"))]
     #[test]
     fn faer_and_hqr_give_the_same_damped_poles() {
         let model = Model::check(&crate::catalog::generated_chain(12, true)).unwrap();
