@@ -366,8 +366,8 @@ impl<'a> Harmonic<'a> {
     }
 
     /// `(I + iωG V D⁻¹ Vᵀ)⁻¹ iωG t` for the Woodbury correction, given `s_ab = (V D⁻¹ Vᵀ)_ab`
-    /// (a ≤ b) through `s(a, b, k)`, k the pair's index (see [`pair`]), and `t = V D⁻¹ p`, into `small.rhs`. `false` if the small
-    /// system is singular.
+    /// (a ≤ b) through `s(a, b, k)`, k the pair's index (see [`pair`]), and `t = V D⁻¹ p`,
+    /// into `small.rhs`. `false` if the small system is singular.
     ///
     /// It is solved as `((iωG)⁻¹ + S) y = t`, each row divided by iωg_a: S is symmetric, so
     /// each pair is read once, and nothing is scaled. The row sizes are those of the rows
