@@ -27,6 +27,8 @@ pub mod model;
 pub mod share;
 pub mod solver;
 pub mod sort;
+#[cfg(test)]
+mod test_rng;
 
 #[cfg(target_arch = "wasm32")]
 pub mod ui;

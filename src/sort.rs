@@ -143,13 +143,8 @@ mod tests {
     /// `Copy` (so that the permutation must move them, not duplicate them).
     #[test]
     fn matches_the_standard_stable_sort() {
-        let mut state: u64 = 0x9E37_79B9_7F4A_7C15;
-        let mut next = move || {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
-            state
-        };
+        let mut rng = crate::test_rng::Xorshift::new(0x9E37_79B9_7F4A_7C15);
+        let mut next = move || rng.next_u64();
         for len in 0..200usize {
             let items: Vec<(f64, String)> = (0..len)
                 .map(|i| {

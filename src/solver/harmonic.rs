@@ -1126,13 +1126,8 @@ mod tests {
     /// mass beside a bolted joint's stiffness), and on an empty inner dimension.
     #[test]
     fn sweep_products_match_nalgebra_across_scales() {
-        let mut seed = 0x2545_f491_4f6c_dd1du64;
-        let mut next = move || {
-            seed ^= seed << 13;
-            seed ^= seed >> 7;
-            seed ^= seed << 17;
-            (seed >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut rng = crate::test_rng::Xorshift::new(0x2545_f491_4f6c_dd1d);
+        let mut next = move || rng.unit();
         for (m, k, n) in [
             (128, 300, 300),
             (3, 160, 2),

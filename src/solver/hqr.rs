@@ -309,13 +309,8 @@ mod tests {
 
     #[test]
     fn agrees_with_nalgebra_on_random_matrices() {
-        let mut seed = 0x2545F4914F6CDD1Du64;
-        let mut next = || {
-            seed ^= seed << 13;
-            seed ^= seed >> 7;
-            seed ^= seed << 17;
-            (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
-        };
+        let mut rng = crate::test_rng::Xorshift::new(0x2545F4914F6CDD1D);
+        let mut next = || rng.unit() - 0.5;
         for n in [3usize, 5, 8, 17, 40] {
             for _ in 0..5 {
                 let a = DMatrix::from_fn(n, n, |_, _| next());

@@ -742,13 +742,8 @@ mod tests {
     /// all, for lists shorter and longer than three.
     #[test]
     fn largest_three_is_the_start_of_a_stable_descending_sort() {
-        let mut state = 7u64;
-        let mut next = move || {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
-            state
-        };
+        let mut rng = crate::test_rng::Xorshift::new(7);
+        let mut next = move || rng.next_u64();
         for len in 0..40 {
             for _ in 0..20 {
                 // Few distinct values, so that ties are common.

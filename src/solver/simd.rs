@@ -490,13 +490,8 @@ mod tests {
 
     #[wasm_bindgen_test]
     fn equals_nalgebra_for_every_shape_and_scale() {
-        let mut seed = 11u64;
-        let mut next = move || {
-            seed ^= seed << 13;
-            seed ^= seed >> 7;
-            seed ^= seed << 17;
-            (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
-        };
+        let mut rng = crate::test_rng::Xorshift::new(11);
+        let mut next = move || rng.unit() - 0.5;
         for (m, k, n) in [
             (1, 1, 1),
             (4, 1, 4),

@@ -285,13 +285,8 @@ mod tests {
 
     /// A random symmetric matrix with eigenvalues spread over `decades` decades.
     fn graded(n: usize, decades: f64, seed: u64) -> (DMatrix<f64>, Vec<f64>) {
-        let mut state = seed;
-        let mut next = move || {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
-            (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5
-        };
+        let mut rng = crate::test_rng::Xorshift::new(seed);
+        let mut next = move || rng.unit() - 0.5;
         let q = DMatrix::from_fn(n, n, |_, _| next()).qr().q();
         let values: Vec<f64> = (0..n)
             .map(|i| 10f64.powf(decades * i as f64 / (n.max(2) - 1) as f64))
