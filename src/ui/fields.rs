@@ -117,13 +117,16 @@ pub fn Fields(props: &Props) -> Html {
                     }
                 }
             };
-            let unit = if spec.input == Input::Flag {
+            // A choice or a text without a unit takes the unit's column too ("body “block”"
+            // is not cut to "body “b" in the inspector beside the model).
+            let wide = spec.unit.is_empty() && matches!(spec.input, Input::Choice(_) | Input::Text);
+            let unit = if spec.input == Input::Flag || wide {
                 html! {}
             } else {
                 html! { <span class="unit" aria-hidden="true">{ spec.unit }</span> }
             };
             html! {
-                <div class={classes!("field", error.is_some().then_some("invalid"), (spec.input == Input::Flag).then_some("flag"))}
+                <div class={classes!("field", error.is_some().then_some("invalid"), (spec.input == Input::Flag).then_some("flag"), wide.then_some("wide"))}
                     key={spec.key.clone()}>
                     <label for={id.clone()}>
                         <span class="visually-hidden">{ label }</span>
