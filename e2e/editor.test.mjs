@@ -83,7 +83,23 @@ test("from a new model: draw a body, put bushings under it, type the numbers, an
   assert.equal(expected.length, 3);
   await page.waitForFunction((n) => document.querySelectorAll("#modes-table tbody tr").length === n, expected.length);
   assert.deepEqual(await tableFrequencies(page), expected);
+  // Nothing drives it yet: the chart says so instead of drawing a response of zero.
+  assert.match(await page.locator("#chart-no-load").textContent(), /Nothing drives this model.*Force \(F\)/);
+  assert.ok(await page.isDisabled("#runup-run"), "no run-up without a load");
+  assert.match(await page.locator("#sweep-undriven").textContent(), /needs a load/);
   await page.screenshot({ path: join(SHOTS, "10-editor-built-model.png") });
+  // A force at the body's centre, with the force tool's key: the note goes, the read-out moves.
+  await page.locator("#model-canvas").focus();
+  await page.keyboard.press("f");
+  assert.equal(await page.getAttribute('[data-tool="force"]', "aria-pressed"), "true");
+  await clickAt(page, 0, 0);
+  await page.waitForFunction(() => JSON.parse(window.__damperlab.model()).loads.length === 1);
+  await page.waitForSelector("#chart-no-load", { state: "detached" });
+  assert.equal(await page.isDisabled("#runup-run"), false);
+  await page.waitForFunction(() =>
+    [...document.querySelectorAll("#chart-readout .readout-value")].some((e) => !/^0 (m|rad),/.test(e.textContent)));
+  await page.keyboard.press("Escape");
+  await page.screenshot({ path: join(SHOTS, "10b-editor-force-added.png") });
   assert.deepEqual(errors, []);
 });
 

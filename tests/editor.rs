@@ -96,6 +96,46 @@ fn a_drawn_body_gets_its_mass_from_a_plate_and_derives_its_inertia() {
 }
 
 #[wasm_bindgen_test(unsupported = test)]
+fn the_chart_of_a_model_without_a_load_says_what_would_drive_it() {
+    use damperlab::draw::advice::undriven;
+    // An empty model: the modes table speaks, the chart does not.
+    assert_eq!(undriven(&new_model().model()), None);
+    let s = one_block();
+    let note = undriven(&s.model()).expect("a body without a load");
+    assert!(
+        note.contains("Force (F)") && note.contains("Unbalance pair (U)"),
+        "{note}"
+    );
+    // Its response is zero everywhere, which is what the note explains.
+    let s = edit(
+        &s,
+        Edit::AddBushing {
+            at: [-0.2, -0.1],
+            pick: 0.01,
+        },
+    );
+    let s = edit(
+        &s,
+        Edit::AddBushing {
+            at: [0.2, -0.1],
+            pick: 0.01,
+        },
+    );
+    let m = s.model();
+    let a = Analysis::new(&m).unwrap();
+    assert!(a.assembly.harmonic_forces(&m).is_zero());
+    let t = edit(
+        &s,
+        Edit::AddLoad {
+            kind: LoadKind::Force,
+            at: [0.0, 0.0],
+            pick: 0.01,
+        },
+    );
+    assert_eq!(undriven(&t.model()), None, "a force drives it");
+}
+
+#[wasm_bindgen_test(unsupported = test)]
 fn bushings_join_the_topmost_body_to_the_one_under_it_or_to_ground() {
     let s = one_block();
     let s = edit(

@@ -564,6 +564,38 @@ fn chart_data_has_curves_markers_and_clips_undamped_peaks() {
 }
 
 #[wasm_bindgen_test(unsupported = test)]
+fn motions_the_load_does_not_excite_are_exact_zeros_without_phase() {
+    // A vertical force at the centre of a block on two like bushings placed symmetrically:
+    // the block's sway and rock are decoupled from its bounce, so x and rz stay exactly 0.
+    let (_, model) = Model::from_json(
+        r#"{"format": "damperlab-model", "version": 1,
+            "bodies": [{"id": "b", "mass": 10, "position": [0, 0], "shape": {"rect": [0.4, 0.2]}}],
+            "springs": [
+              {"id": "l", "kind": "bushing", "from": "ground", "to": "b", "at": [-0.2, -0.1], "kx": 2500, "ky": 7100},
+              {"id": "r", "kind": "bushing", "from": "ground", "to": "b", "at": [0.2, -0.1], "kx": 2500, "ky": 7100}],
+            "loads": [{"id": "f", "kind": "force", "body": "b", "at": [0, 0], "fy": 10}],
+            "rayleigh": {"alpha": 0.1}}"#,
+    )
+    .unwrap();
+    let a = Analysis::new(&model).unwrap();
+    let probes = chart_probes(&model);
+    let rows = a.assembly.probe_matrix(&model, &probes);
+    let r = a.sweep(&model, Some(&rows), Quantity::Displacement, Method::Auto);
+    let d = chart_data(&r, &probes, &[], &a.modes, true, 3.0);
+    assert_eq!(d.panels.len(), 2);
+    let (translations, rotations) = (&d.panels[0], &d.panels[1]);
+    assert!(!translations.silent, "y moves");
+    assert!(rotations.silent, "rz does not");
+    for c in &d.curves {
+        let moves = probes[c.index].axis == Axis::Y;
+        for p in &c.points {
+            assert_eq!(p.amplitude > 0.0, moves, "{} at {} Hz", c.label, p.f_hz);
+            assert_eq!(p.phase_deg.is_some(), moves, "no phase for a motion of 0");
+        }
+    }
+}
+
+#[wasm_bindgen_test(unsupported = test)]
 fn chart_geometry_maps_pixels_to_frequency() {
     let g = ChartGeometry {
         x_px: (80.0, 480.0),

@@ -144,6 +144,15 @@ pub fn missing(model: &Model, analysis: &Analysis) -> Option<String> {
     ))
 }
 
+/// A sentence for the chart of a model that nothing drives (it has bodies but no load), whose
+/// frequency response is therefore zero everywhere; `None` when some load acts, or when there
+/// is no body yet (the modes table says that).
+pub fn undriven(model: &Model) -> Option<&'static str> {
+    (model.loads.is_empty() && !model.bodies.is_empty()).then_some(
+        "Nothing drives this model yet, so it does not respond: add a Force (F) or an Unbalance pair (U) from the toolbar, and its frequency response appears here. The natural frequencies need no load.",
+    )
+}
+
 /// A spring's or dashpot's point that lies off the body it acts on: the body then acts through
 /// an invisible rigid arm, which a student rarely means.
 #[derive(Clone, Debug, PartialEq)]

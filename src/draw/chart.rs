@@ -86,8 +86,14 @@ pub fn draw(
             .build_cartesian_2d(f0..f1, y0..y1)
             .map_err(|e| e.to_string())?;
         let unit = panel.unit;
+        // A tick within half a line of the panel's foot is not labelled: its label would run
+        // into the panel below (the phase's 180°, or the rotations' top tick).
+        let (xs, ys) = amp.plotting_area().get_pixel_range();
+        let foot = 0.6 * text_px * dpr * (y1 - y0) / f64::from((ys.end - ys.start).max(1));
         let y_format = |v: &f64| -> String {
-            if log {
+            if *v < y0 + foot {
+                String::new()
+            } else if log {
                 let rounded = v.round();
                 if (v - rounded).abs() < 1e-6 {
                     with_unit(10f64.powf(rounded), unit)
@@ -122,7 +128,11 @@ pub fn draw(
         }
         // Marker labels that would overlap the one before are left out (a 30-body chain has
         // 90 natural frequencies in a few hundred pixels); the hover note names any marker.
-        let mut label_from = i32::MIN;
+        // About 0.6 of the font size per character, and a gap; the first panel's labels
+        // start after its caption, which shares their line.
+        let text_width = |chars: usize, size: f64| (0.6 * size * dpr * chars as f64).round() as i32;
+        let mut label_from =
+            xs.start + px(10.0) + text_width(panel.y_label.chars().count(), 1.05 * text_px);
         for &(mode, f) in &data.markers {
             let style = ShapeStyle {
                 color: RGBColor(120, 120, 120).to_rgba(),
@@ -139,9 +149,7 @@ pub fn draw(
             let label = format!("f{mode}");
             let x = amp.backend_coord(&(f, y1)).0;
             if at == 0 && x >= label_from {
-                // About 0.6 of the font size per character, and a gap.
-                let width = 0.6 * text_px * dpr * label.len() as f64;
-                label_from = x + (width + 4.0 * dpr).round() as i32;
+                label_from = x + text_width(label.len(), text_px) + px(4.0);
                 amp.draw_series(std::iter::once(Text::new(
                     label,
                     (f, y1),
@@ -177,13 +185,19 @@ pub fn draw(
             }
         }
         for curve in data.curves.iter().filter(|c| c.panel == at) {
-            draw_curve(
-                &mut amp,
-                curve,
-                |p| (p.f_hz, to_y(p.amplitude)),
-                dpr,
-                legibility.line,
-            )?;
+            // On a log axis a run of exact zeros (a motion the load does not excite) is left
+            // out, not drawn along the axis's foot as if it were a small value.
+            let mut runs: Vec<Vec<(f64, f64)>> = vec![Vec::new()];
+            for p in &curve.points {
+                if log && p.amplitude <= 0.0 {
+                    runs.push(Vec::new());
+                } else if let Some(run) = runs.last_mut() {
+                    run.push((p.f_hz, to_y(p.amplitude)));
+                }
+            }
+            for run in runs.into_iter().filter(|r| r.len() > 1) {
+                draw_line(&mut amp, curve, run, dpr, legibility.line)?;
+            }
             let style = colour(curve.index).filled();
             amp.draw_series(
                 curve
@@ -194,6 +208,19 @@ pub fn draw(
             )
             .map_err(|e| e.to_string())?;
         }
+        if panel.silent {
+            use plotters::style::text_anchor::{HPos, Pos, VPos};
+            let style = tick
+                .clone()
+                .color(&RGBColor(90, 90, 90))
+                .pos(Pos::new(HPos::Center, VPos::Center));
+            amp.draw_series(std::iter::once(Text::new(
+                "0 at every frequency: the loads do not move these outputs",
+                (0.5 * (f0 + f1), 0.5 * (y0 + y1)),
+                style,
+            )))
+            .map_err(|e| e.to_string())?;
+        }
         if let Some(clip) = panel.clip {
             let c = to_y(clip);
             let caption = if panel.unbounded {
@@ -201,11 +228,14 @@ pub fn draw(
             } else {
                 "▲ clipped: values above this line"
             };
-            amp.draw_series(std::iter::once(Text::new(
+            // Under the clip line, but never over the panel's caption, which shares its corner.
+            let (x, y) = amp.backend_coord(&(f0, c));
+            let y = (y + px(2.0)).max(ys.start + px(4.0 + 1.3 * 1.05 * text_px));
+            root.draw(&Text::new(
                 caption,
-                (f0 + 0.01 * (f1 - f0), c),
+                (x + px(6.0), y),
                 tick.clone().color(&RGBColor(110, 110, 110)),
-            )))
+            ))
             .map_err(|e| e.to_string())?;
         }
         amp.draw_series(LineSeries::new(
@@ -217,7 +247,6 @@ pub fn draw(
         // not fit a short panel, and large text reads better level).
         {
             use plotters::style::text_anchor::{HPos, Pos, VPos};
-            let (xs, ys) = amp.plotting_area().get_pixel_range();
             let style = TextStyle::from(caption.clone())
                 .color(&RGBColor(60, 60, 60))
                 .pos(Pos::new(HPos::Left, VPos::Top));
@@ -356,17 +385,6 @@ type Cartesian<'a> = ChartContext<
     PlotCanvas,
     Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
 >;
-
-fn draw_curve(
-    chart: &mut Cartesian,
-    curve: &Curve,
-    map: impl Fn(&super::chart_data::CurvePoint) -> (f64, f64),
-    dpr: f64,
-    weight: f64,
-) -> Result<(), String> {
-    let points: Vec<(f64, f64)> = curve.points.iter().map(map).collect();
-    draw_line(chart, curve, points, dpr, weight)
-}
 
 fn draw_line(
     chart: &mut Cartesian,

@@ -28,7 +28,8 @@ pub struct CurvePoint {
     pub f_hz: f64,
     /// Amplitude, clipped to the chart's maximum.
     pub amplitude: f64,
-    /// Phase of `X` in degrees, (−180, 180]; `None` at a resonance (undefined).
+    /// Phase of `X` in degrees, (−180, 180]; `None` where it is undefined: at a resonance, and
+    /// where the motion is exactly zero.
     pub phase_deg: Option<f64>,
     /// The true value was above the clip (or unbounded).
     pub clipped: bool,
@@ -80,6 +81,9 @@ pub struct Panel {
     /// Some point is unbounded (an undamped mode exactly at its natural frequency), not just
     /// tall.
     pub unbounded: bool,
+    /// Every value of every curve on it is exactly 0: the loads do not move these outputs
+    /// (a log axis has no place for them, and the chart says so instead).
+    pub silent: bool,
     /// The axis caption, e.g. "displacement (m)".
     pub y_label: String,
     /// The axis's unit, e.g. "m" or "rad/s".
@@ -179,6 +183,7 @@ impl ChartData {
             p.clip = Some(p.cap);
         }
         p.unbounded |= unbounded;
+        p.silent &= v.is_some_and(|c| c.norm() == 0.0);
         point
     }
 
@@ -213,7 +218,8 @@ fn clip_point(v: Option<C64>, f_hz: f64, cap: f64) -> (CurvePoint, bool, bool) {
             let point = CurvePoint {
                 f_hz,
                 amplitude: a.min(cap),
-                phase_deg: Some(phase_deg(c)),
+                // A motion of exactly zero has no phase.
+                phase_deg: (a > 0.0).then(|| phase_deg(c)),
                 clipped,
             };
             (point, clipped, false)
@@ -284,6 +290,11 @@ pub fn chart_data(
             .flat_map(|&k| response.values[k].iter().flatten().map(|c| c.norm()))
             .filter(|v| v.is_finite() && *v > 0.0)
             .collect();
+        let silent = members.iter().all(|&k| {
+            response.values[k]
+                .iter()
+                .all(|v| v.is_some_and(|c| c.norm() == 0.0))
+        });
         let (cap, y_range) = panel_range(finite, log);
         let unit = response.quantity.unit(rotation);
         let mut panel = Panel {
@@ -292,6 +303,7 @@ pub fn chart_data(
             cap,
             clip: None,
             unbounded: false,
+            silent,
             y_label: caption(response.quantity, rotation, unit),
             unit,
         };

@@ -394,13 +394,21 @@ pub fn ChartView(props: &Props) -> Html {
             Some(x) => {
                 let y = x * view.quantity.factor(w);
                 let unit = view.quantity.unit(probe.axis == Axis::Rz);
-                Reading::Value(with_unit(y.norm(), unit), sig(phase_deg(y), 3))
+                let phase = if y.norm() > 0.0 {
+                    sig(phase_deg(y), 3)
+                } else {
+                    String::new()
+                };
+                Reading::Value(with_unit(y.norm(), unit), phase)
             }
             None => Reading::Unbounded,
         }
     };
     let value_at_cursor = |probe: &crate::model::Probe| -> String {
         match reading_at_cursor(probe) {
+            Reading::Value(amplitude, phase) if phase.is_empty() => {
+                format!("{amplitude}: the load does not move it")
+            }
             Reading::Value(amplitude, phase) => format!("{amplitude}, phase {phase}°"),
             Reading::Unbounded => "resonance: unbounded, no damping acts".to_owned(),
             Reading::Unknown => "—".to_owned(),
@@ -510,6 +518,9 @@ pub fn ChartView(props: &Props) -> Html {
                     aria-valuemin={sig(sweep.f_min_hz, 6)} aria-valuemax={sig(sweep.f_max_hz, 6)}
                     aria-valuenow={sig(r.excitation_hz, 6)} aria-valuetext={valuetext}
                     onpointerdown={on_down} onpointermove={on_move} onpointerup={on_up} onpointercancel={on_cancel} onkeydown={on_key} />
+                { for crate::draw::advice::undriven(&r.model).map(|text| html! {
+                    <p class="chart-empty" id="chart-no-load" role="status">{ text }</p>
+                }) }
                 <p class="chart-note small" id="chart-note" role="status" hidden={note.is_none()}>{ (*note).clone().unwrap_or_default() }</p>
                 <p class="visually-hidden" id="chart-keys">{ "Amplitude and phase against frequency. Drag the cursor, or on the chart: arrow keys step, P and Shift+P go to the next and previous peak, N and Shift+N to the next and previous notch, Home and End to the ends." }</p>
             </div>
@@ -652,7 +663,7 @@ enum Reading {
     Unknown,
     /// An undamped resonance.
     Unbounded,
-    /// Amplitude with its unit, and phase in degrees.
+    /// Amplitude with its unit, and phase in degrees (empty for a motion of exactly 0).
     Value(String, String),
 }
 

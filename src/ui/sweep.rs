@@ -366,12 +366,15 @@ pub fn SweepPanel(props: &Props) -> Html {
         }
     });
     let stale = shown.is_some() && fresh.is_none();
+    // Nothing to sweep or integrate without a load (the chart says what to add).
+    let undriven = crate::draw::advice::undriven(&r.model).is_some();
+    let idle = analysis.is_none() || undriven;
 
     html! {
         <section class="sweep" aria-labelledby="sweep-heading">
             <h3 id="sweep-heading">{ "Run-up: the motors' speed swept" }</h3>
             <div class="button-row">
-                <button type="button" class="button" id="sweep-play" onclick={play} aria-pressed={sweeping.to_string()} disabled={analysis.is_none()}>
+                <button type="button" class="button" id="sweep-play" onclick={play} aria-pressed={sweeping.to_string()} disabled={idle}>
                     { if sweeping { "❚❚ Pause the sweep" } else { "▶ Sweep the speed" } }
                 </button>
                 <label class="small">{ format!(" {} to {} Hz in ", sig(sweep.f_min_hz, 3), sig(sweep.f_max_hz, 3)) }
@@ -380,9 +383,12 @@ pub fn SweepPanel(props: &Props) -> Html {
                     <output for="sweep-duration">{ format!(" {} s", *duration) }</output>
                 </label>
             </div>
+            if undriven {
+                <p class="small muted" id="sweep-undriven">{ "A run-up needs a load: add a force or an unbalance pair first." }</p>
+            }
             { readout }
             <div class="button-row">
-                <button type="button" class="button" id="runup-run" onclick={run} disabled={analysis.is_none()}>{ "Integrate this run-up in time" }</button>
+                <button type="button" class="button" id="runup-run" onclick={run} disabled={idle}>{ "Integrate this run-up in time" }</button>
                 <span class="small" id="runup-status" role="status">{ (*status).clone() }</span>
             </div>
             if fresh.is_some() {
