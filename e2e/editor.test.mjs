@@ -103,6 +103,70 @@ test("from a new model: draw a body, put bushings under it, type the numbers, an
   assert.deepEqual(errors, []);
 });
 
+test("every tool with the pointer: a second body, a coil spring, a dashpot, the motors, an output, a guide, delete", async () => {
+  const { page, errors } = await open(context, server.url);
+  await page.click("#new-model");
+  await page.click('[data-tool="body"]');
+  await mouseDrag(page, [-0.2, -0.1], [0.2, 0.1], { steps: 10 });
+  await page.click('[data-tool="body"]');
+  await mouseDrag(page, [-0.05, 0.2], [0.05, 0.25], { steps: 10 });
+  await page.click('[data-tool="bushing"]');
+  await clickAt(page, -0.2, -0.1);
+  await clickAt(page, 0.2, -0.1);
+  // Press on one point, release on another: from the big body's top to the small one's foot.
+  await page.click('[data-tool="coil"]');
+  await mouseDrag(page, [0, 0.1], [0, 0.2], { steps: 6 });
+  await page.click('[data-tool="dashpot"]');
+  await mouseDrag(page, [0.05, 0.1], [0.05, 0.2], { steps: 6 });
+  await page.click('[data-tool="unbalance"]');
+  await clickAt(page, 0.1, 0);
+  await page.click('[data-tool="output"]');
+  await clickAt(page, 0, 0.225);
+  // The guide tool's default: vertical motion only.
+  await page.click('[data-tool="guide"]');
+  await clickAt(page, 0, 0.225);
+  await page.waitForFunction(() => JSON.parse(window.__damperlab.model()).bodies[1]?.guide);
+  const m = await model(page);
+  assert.deepEqual(m.bodies.map((b) => [b.id, b.position, b.shape]), [
+    ["body1", [0, 0], { rect: [0.4, 0.2] }],
+    ["body2", [0, 0.225], { rect: [0.1, 0.05] }],
+  ]);
+  assert.deepEqual(m.bodies[1].guide, ["y"]);
+  const coil = m.springs.find((s) => s.kind === "coil");
+  assert.deepEqual([coil.from, coil.to, coil.from_at, coil.to_at], ["body1", "body2", [0, 0.1], [0, 0.2]]);
+  assert.equal(m.dampers.length, 1);
+  assert.deepEqual([m.dampers[0].from, m.dampers[0].to], ["body1", "body2"]);
+  assert.deepEqual(m.loads.map((l) => [l.kind, l.body, l.at]), [["unbalance_pair", "body1", [0.1, 0]]]);
+  assert.deepEqual(m.analysis.outputs, [{ body: "body2", at: [0, 0.225], axis: "y" }]);
+  // The page's frequencies are the command line's for the same model.
+  const expected = await cliFrequencies(page, "editor-every-tool.json");
+  await page.waitForFunction((n) => document.querySelectorAll("#modes-table tbody tr").length === n, expected.length);
+  assert.deepEqual(await tableFrequencies(page), expected);
+  // With a dashpot the damping ratios come from the state-space poles; each fits its column.
+  await page.waitForSelector('#modes-table[aria-busy="false"]');
+  // (A right-aligned cell overflows to the left, into the frequency, which scrollWidth misses.)
+  const overflowing = await page.$$eval("#modes-table td.num", (cells) =>
+    cells
+      .filter((c) => {
+        const range = document.createRange();
+        range.selectNodeContents(c);
+        const text = range.getBoundingClientRect();
+        const cell = c.getBoundingClientRect();
+        return text.left < cell.left - 0.5 || text.right > cell.right + 0.5;
+      })
+      .map((c) => c.textContent));
+  assert.deepEqual(overflowing, []);
+  await page.keyboard.press("Escape");
+  await page.screenshot({ path: join(SHOTS, "17-every-tool.png") });
+  // The delete tool takes the dashpot; undo brings it back.
+  await page.click('[data-tool="delete"]');
+  await clickAt(page, 0.05, 0.15);
+  await page.waitForFunction(() => (JSON.parse(window.__damperlab.model()).dampers || []).length === 0);
+  await page.click("#undo");
+  await page.waitForFunction(() => (JSON.parse(window.__damperlab.model()).dampers || []).length === 1);
+  assert.deepEqual(errors, []);
+});
+
 test("dragging a body changes the table; undo twice brings back the earlier values", async () => {
   const { page, errors } = await open(context, server.url);
   const original = await tableFrequencies(page);
