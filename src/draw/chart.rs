@@ -45,7 +45,12 @@ pub fn draw(
     // Amplitude panels above (translations, then rotations), the phase below.
     let n = data.panels.len().max(1);
     let phase_share = if n > 1 { 0.3 } else { 0.34 };
-    let amp_height = (height as f64 * (1.0 - phase_share)) as i32;
+    // The phase panel keeps room for its three half-turn ticks and the frequency axis under
+    // it (large text on a short chart would otherwise stack "180°", "0°" and "-180°").
+    let phase_px = (height as f64 * phase_share)
+        .max(f64::from(px(7.5 * text_px)))
+        .min(0.5 * height as f64);
+    let amp_height = (height as f64 - phase_px) as i32;
     let (upper, lower) = root.split_vertically(amp_height);
     let areas = if n > 1 {
         let (a, b) = upper.split_vertically((amp_height as f64 * 0.55) as i32);
@@ -296,13 +301,16 @@ pub fn draw(
     {
         let (x_range, _) = phase.plotting_area().get_pixel_range();
         let area = phase.plotting_area();
-        // Every quarter turn labelled where there is room, else the half turns.
+        // Every quarter turn labelled where there is room, else the half turns, else 0° alone.
         let quarter =
             (area.map_coordinate(&(f0, 0.0)).1 - area.map_coordinate(&(f0, 90.0)).1) as f64;
-        let ticks: &[f64] = if quarter >= 1.25 * text_px * dpr {
+        let row = 1.25 * text_px * dpr;
+        let ticks: &[f64] = if quarter >= row {
             &[-180.0, -90.0, 0.0, 90.0, 180.0]
-        } else {
+        } else if 2.0 * quarter >= row {
             &[-180.0, 0.0, 180.0]
+        } else {
+            &[0.0]
         };
         use plotters::style::text_anchor::{HPos, Pos, VPos};
         let (_, ys) = area.get_pixel_range();
