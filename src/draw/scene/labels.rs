@@ -1,6 +1,7 @@
 //! Where the model view's labels go, so that none overprints another or a marker: body names
 //! at their body's centre (or just above or below it when a marker sits there), load and output
-//! names beside their point on the first free side, stacked when several share one spot.
+//! names beside their point on the first free side (one that no spring, bushing or dashpot
+//! crosses, where there is one), stacked when several share one spot.
 //!
 //! The boxes are estimates (the scene is built without a canvas to measure text with): a
 //! character is at most [`CHAR_EM`] of the font's size wide, a line [`LINE_EM`] high.
@@ -40,6 +41,71 @@ pub fn text_box(at: [f64; 2], text: &str, align: Align, px: f64) -> Rect {
 
 fn overlaps(a: &Rect, b: &Rect) -> bool {
     a[0] < b[2] && b[0] < a[2] && a[1] < b[3] && b[1] < a[3]
+}
+
+/// Whether the segment from `a` to `b` passes through `r` (Liang–Barsky clipping).
+fn crosses(r: &Rect, a: [f64; 2], b: [f64; 2]) -> bool {
+    let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
+    let (mut t0, mut t1) = (0.0f64, 1.0f64);
+    for (p, q) in [
+        (-dx, a[0] - r[0]),
+        (dx, r[2] - a[0]),
+        (-dy, a[1] - r[1]),
+        (dy, r[3] - a[1]),
+    ] {
+        if p == 0.0 {
+            if q < 0.0 {
+                return false;
+            }
+        } else {
+            let t = q / p;
+            if p < 0.0 {
+                t0 = t0.max(t);
+            } else {
+                t1 = t1.min(t);
+            }
+            if t0 > t1 {
+                return false;
+            }
+        }
+    }
+    true
+}
+
+/// A spring's, bushing's or dashpot's strokes: a label beside a point would rather not sit on
+/// them (a softer rule than for labels and markers, which it never overprints).
+struct Stroke {
+    bounds: Rect,
+    points: Vec<[f64; 2]>,
+    closed: bool,
+}
+
+impl Stroke {
+    fn new(prim: &Prim) -> Option<Stroke> {
+        let (points, closed) = match prim {
+            Prim::Polyline(p) => (p, false),
+            Prim::Polygon(p) => (p, true),
+            _ => return None,
+        };
+        let bounds = ink_box(prim)?;
+        Some(Stroke {
+            bounds,
+            points: points.clone(),
+            closed,
+        })
+    }
+
+    fn crosses(&self, r: &Rect) -> bool {
+        if !overlaps(&self.bounds, r) {
+            return false;
+        }
+        let p = &self.points;
+        let closing = self.closed.then(|| (p[p.len() - 1], p[0]));
+        p.windows(2)
+            .map(|w| (w[0], w[1]))
+            .chain(closing)
+            .any(|(a, b)| crosses(r, a, b))
+    }
 }
 
 /// The box around a primitive's ink (px), for markers that labels keep clear of.
@@ -100,6 +166,12 @@ pub fn place(scene: &mut Scene, text_px: f64, size: [f64; 2]) {
         .filter(|item| matches!(item.style, Style::Load | Style::Output))
         .filter_map(|item| ink_box(&item.prim))
         .collect();
+    let strokes: Vec<Stroke> = scene
+        .items
+        .iter()
+        .filter(|item| matches!(item.style, Style::Spring | Style::Bushing | Style::Dashpot))
+        .filter_map(|item| Stroke::new(&item.prim))
+        .collect();
     for style in [
         Style::BodyLabel,
         Style::LoadLabel,
@@ -107,12 +179,18 @@ pub fn place(scene: &mut Scene, text_px: f64, size: [f64; 2]) {
         Style::ShareLabel,
     ] {
         for item in scene.items.iter_mut().filter(|it| it.style == style) {
-            place_one(item, text_px, size, &mut taken);
+            place_one(item, text_px, size, &mut taken, &strokes);
         }
     }
 }
 
-fn place_one(item: &mut Item, text_px: f64, size: [f64; 2], taken: &mut Vec<Rect>) {
+fn place_one(
+    item: &mut Item,
+    text_px: f64,
+    size: [f64; 2],
+    taken: &mut Vec<Rect>,
+    strokes: &[Stroke],
+) {
     let style = item.style;
     let Prim::Text { at, text, align } = &mut item.prim else {
         return;
@@ -127,12 +205,18 @@ fn place_one(item: &mut Item, text_px: f64, size: [f64; 2], taken: &mut Vec<Rect
         (!taken.iter().any(|t| overlaps(t, &r))).then_some(r)
     };
     let inside = |r: &Rect| r[0] >= 0.0 && r[1] >= 0.0 && r[2] <= size[0] && r[3] <= size[1];
-    // The first free side inside the view, else the first free side.
+    // A body's name stays inside its outline, whatever crosses it; a point's label prefers a
+    // side no spring's stroke crosses.
+    let clear = |r: &Rect| style == Style::BodyLabel || !strokes.iter().any(|s| s.crosses(r));
+    // The first free side inside the view and off the strokes, else inside the view, else the
+    // first free side.
     let mut chosen = None;
-    for within in [true, false] {
+    for (within, off_strokes) in [(true, true), (true, false), (false, false)] {
         for &option in options {
             let (p, a) = spot(option);
-            if let Some(r) = free(p, a).filter(|r| !within || inside(r)) {
+            if let Some(r) =
+                free(p, a).filter(|r| (!within || inside(r)) && (!off_strokes || clear(r)))
+            {
                 chosen = Some((p, a, r));
                 break;
             }
@@ -166,6 +250,79 @@ fn place_one(item: &mut Item, text_px: f64, size: [f64; 2], taken: &mut Vec<Rect
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    fn item(prim: Prim, style: Style) -> Item {
+        Item {
+            prim,
+            style,
+            target: None,
+            selected: false,
+            handle: None,
+            weight: None,
+        }
+    }
+
+    #[test]
+    fn segments_through_boxes() {
+        let r = [10.0, 10.0, 20.0, 20.0];
+        assert!(crosses(&r, [0.0, 15.0], [30.0, 15.0]), "straight through");
+        assert!(crosses(&r, [15.0, 0.0], [15.0, 30.0]), "vertical, through");
+        assert!(crosses(&r, [12.0, 12.0], [14.0, 13.0]), "wholly inside");
+        assert!(crosses(&r, [0.0, 0.0], [30.0, 30.0]), "the diagonal");
+        assert!(!crosses(&r, [0.0, 25.0], [30.0, 25.0]), "above it");
+        assert!(
+            !crosses(&r, [25.0, 0.0], [25.0, 30.0]),
+            "beside it, vertical"
+        );
+        assert!(!crosses(&r, [0.0, 12.0], [8.0, 30.0]), "short of it");
+        assert!(!crosses(&r, [0.0, 30.0], [30.0, 21.0]), "past the corner");
+    }
+
+    #[test]
+    fn a_point_label_moves_off_a_spring_that_crosses_its_first_side() {
+        // An output at (100, 100) with a coil rising just right of it: its label goes left.
+        let label = |x: f64| {
+            item(
+                Prim::Text {
+                    at: [x, 100.0],
+                    text: "frame".to_owned(),
+                    align: Align::Left,
+                },
+                Style::OutputLabel,
+            )
+        };
+        let marker = item(
+            Prim::Circle {
+                centre: [100.0, 100.0],
+                radius: 4.0,
+            },
+            Style::Output,
+        );
+        let coil = item(
+            Prim::Polyline(vec![[115.0, 40.0], [118.0, 100.0], [115.0, 160.0]]),
+            Style::Spring,
+        );
+        let mut scene = Scene {
+            items: vec![coil, marker.clone(), label(100.0)],
+            text_px: 12.0,
+        };
+        place(&mut scene, 12.0, [400.0, 300.0]);
+        let Prim::Text { at, align, .. } = &scene.items[2].prim else {
+            unreachable!()
+        };
+        assert_eq!(*align, Align::Right, "left of the point, at {at:?}");
+        assert!(at[0] < 100.0);
+        // Without the coil it takes its first choice, right of the point.
+        let mut scene = Scene {
+            items: vec![marker, label(100.0)],
+            text_px: 12.0,
+        };
+        place(&mut scene, 12.0, [400.0, 300.0]);
+        let Prim::Text { at, align, .. } = &scene.items[1].prim else {
+            unreachable!()
+        };
+        assert_eq!((*align, at[0] > 100.0), (Align::Left, true));
+    }
 
     #[test]
     fn boxes_by_alignment() {
