@@ -292,6 +292,82 @@ test("the same drag by touch on a portrait tablet", async () => {
   }
 });
 
+/// The view's scale (CSS px per m) and where model point `p` is on screen.
+async function viewAt(page, p) {
+  const a = await toClient(page, ...p);
+  const b = await toClient(page, p[0] + 0.1, p[1]);
+  return { at: a, scale: (b.x - a.x) / 0.1 };
+}
+
+/// The model point (m) at client pixel (x, y) of the model view (its map is a scale, a flip
+/// of y and a shift).
+async function toModel(page, x, y) {
+  const o = await toClient(page, 0, 0);
+  const { scale } = await viewAt(page, [0, 0]);
+  return [(x - o.x) / scale, (o.y - y) / scale];
+}
+
+test("the wheel zooms about the pointer once the view has the focus, else scrolls the page", async () => {
+  const { page, errors } = await open(context, server.url);
+  const before = await model(page);
+  // Empty space near the view's top left corner.
+  const box = await page.locator("#model-canvas").boundingBox();
+  const p = await toModel(page, box.x + 40, box.y + 40);
+  const v0 = await viewAt(page, p);
+  await page.mouse.move(v0.at.x, v0.at.y);
+  await page.mouse.wheel(0, 200);
+  // Not focused: the page scrolls as everywhere else, and the hint says how to zoom.
+  await page.waitForFunction(() => /Click the view \(or hold Ctrl\) to zoom/.test(document.querySelector(".hint")?.textContent));
+  assert.equal((await viewAt(page, p)).scale, v0.scale);
+  await page.waitForFunction(() => window.scrollY > 0);
+  await page.locator("#model-canvas").focus();
+  const v1 = await viewAt(page, p);
+  await page.mouse.move(v1.at.x, v1.at.y);
+  await page.mouse.wheel(0, -300);
+  await page.waitForFunction((s) => {
+    const a = window.__damperlab.toClient(0, 0), b = window.__damperlab.toClient(0.1, 0);
+    return (b.x - a.x) / 0.1 > 1.2 * s;
+  }, v1.scale);
+  const v2 = await viewAt(page, p);
+  // exp(0.0015 · 300) per 300 px of wheel, about the point under the pointer.
+  assert.ok(Math.abs(v2.scale / v1.scale - Math.exp(0.45)) < 0.01, `zoomed ×${v2.scale / v1.scale}`);
+  assert.ok(Math.hypot(v2.at.x - v1.at.x, v2.at.y - v1.at.y) < 1.5, "the point under the pointer stays");
+  assert.deepEqual(await model(page), before, "zooming changes no part");
+  assert.deepEqual(errors, []);
+});
+
+test("two fingers pinch-zoom about their centre, and nothing moves", async () => {
+  const ctx = await browser({ width: 768, height: 1024, touch: true });
+  try {
+    const { page, errors } = await open(ctx, server.url);
+    await page.locator("#model-canvas").scrollIntoViewIfNeeded();
+    const before = await model(page);
+    // The first finger on the block, the second beside it: the press becomes a pinch.
+    const c = [-0.05, 0.0];
+    const v0 = await viewAt(page, c);
+    const cdp = await page.context().newCDPSession(page);
+    const fingers = (d) => [
+      { x: v0.at.x - d, y: v0.at.y, id: 1 },
+      { x: v0.at.x + d, y: v0.at.y, id: 2 },
+    ];
+    await cdp.send("Input.dispatchTouchEvent", { type: "touchStart", touchPoints: fingers(40).slice(0, 1) });
+    await cdp.send("Input.dispatchTouchEvent", { type: "touchStart", touchPoints: fingers(40) });
+    for (let k = 1; k <= 8; k++) {
+      await cdp.send("Input.dispatchTouchEvent", { type: "touchMove", touchPoints: fingers(40 + 5 * k) });
+    }
+    await cdp.send("Input.dispatchTouchEvent", { type: "touchEnd", touchPoints: [] });
+    await cdp.detach();
+    const v1 = await viewAt(page, c);
+    // The fingers went from 80 to 160 px apart: twice the scale, about their centre.
+    assert.ok(Math.abs(v1.scale / v0.scale - 2) < 0.02, `zoomed ×${v1.scale / v0.scale}`);
+    assert.ok(Math.hypot(v1.at.x - v0.at.x, v1.at.y - v0.at.y) < 1.5, "the centre stays under the fingers");
+    assert.deepEqual(await model(page), before, "a pinch moves no part");
+    assert.deepEqual(errors, []);
+  } finally {
+    await ctx.close();
+  }
+});
+
 test("present mode: the view pans and selects, nothing moves", async () => {
   const { page } = await open(context, server.url);
   const before = await model(page);
