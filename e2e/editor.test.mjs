@@ -96,6 +96,8 @@ test("from a new model: draw a body, put bushings under it, type the numbers, an
   await page.waitForFunction(() => JSON.parse(window.__damperlab.model()).loads.length === 1);
   await page.waitForSelector("#chart-no-load", { state: "detached" });
   assert.equal(await page.isDisabled("#runup-run"), false);
+  // A force alone is swept in frequency; the device's motors run up in speed.
+  assert.match(await page.locator("#sweep-heading").textContent(), /forcing frequency swept/);
   await page.waitForFunction(() =>
     [...document.querySelectorAll("#chart-readout .readout-value")].some((e) => !/^0 (m|rad),/.test(e.textContent)));
   await page.keyboard.press("Escape");
@@ -137,6 +139,7 @@ test("every tool with the pointer: a second body, a coil spring, a dashpot, the 
   assert.equal(m.dampers.length, 1);
   assert.deepEqual([m.dampers[0].from, m.dampers[0].to], ["body1", "body2"]);
   assert.deepEqual(m.loads.map((l) => [l.kind, l.body, l.at]), [["unbalance_pair", "body1", [0.1, 0]]]);
+  assert.match(await page.locator("#sweep-heading").textContent(), /motors' speed swept/);
   assert.deepEqual(m.analysis.outputs, [{ body: "body2", at: [0, 0.225], axis: "y" }]);
   // The page's frequencies are the command line's for the same model.
   const expected = await cliFrequencies(page, "editor-every-tool.json");

@@ -369,13 +369,32 @@ pub fn SweepPanel(props: &Props) -> Html {
     // Nothing to sweep or integrate without a load (the chart says what to add).
     let undriven = crate::draw::advice::undriven(&r.model).is_some();
     let idle = analysis.is_none() || undriven;
+    // The device's motors (unbalances, whose force grows with the speed squared) run up in
+    // speed; a model driven by forces alone is swept in frequency.
+    let motors = r.model.loads.iter().any(|l| {
+        matches!(
+            l.kind,
+            crate::model::LoadSpec::Harmonic {
+                per_omega2: true,
+                ..
+            }
+        )
+    });
+    let (heading, sweep_label) = if motors || undriven {
+        ("Run-up: the motors' speed swept", "▶ Sweep the speed")
+    } else {
+        (
+            "Run-up: the forcing frequency swept",
+            "▶ Sweep the frequency",
+        )
+    };
 
     html! {
         <section class="sweep" aria-labelledby="sweep-heading">
-            <h3 id="sweep-heading">{ "Run-up: the motors' speed swept" }</h3>
+            <h3 id="sweep-heading">{ heading }</h3>
             <div class="button-row">
                 <button type="button" class="button" id="sweep-play" onclick={play} aria-pressed={sweeping.to_string()} disabled={idle}>
-                    { if sweeping { "❚❚ Pause the sweep" } else { "▶ Sweep the speed" } }
+                    { if sweeping { "❚❚ Pause the sweep" } else { sweep_label } }
                 </button>
                 <label class="small">{ format!(" {} to {} Hz in ", sig(sweep.f_min_hz, 3), sig(sweep.f_max_hz, 3)) }
                     <input type="range" id="sweep-duration" min={DURATION_RANGE.0.to_string()} max={DURATION_RANGE.1.to_string()} step="5"
