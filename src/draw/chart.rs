@@ -110,8 +110,10 @@ pub fn draw(
             }
         };
         let decades = ((y1 - y0).ceil() as usize).clamp(2, 12);
-        // Fewer ticks on a short panel, so that large text never collides.
-        let room = (area.dim_in_pixel().1 as f64 / dpr / (2.2 * text_px)).floor() as usize;
+        // Fewer ticks on a short panel, so that large text never collides: plotters' step for
+        // at most `room` ticks puts them at least the plot's height / `room` apart, here 1.5
+        // lines (a log axis of a few decades keeps every other decade rather than one).
+        let room = (f64::from(ys.end - ys.start) / dpr / (1.5 * text_px)).floor() as usize;
         amp.configure_mesh()
             .x_labels(0)
             .y_labels(if log {
