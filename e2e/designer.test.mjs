@@ -8,7 +8,7 @@ import assert from "node:assert/strict";
 import { mkdirSync } from "node:fs";
 import { join } from "node:path";
 import { execFileSync } from "node:child_process";
-import { ROOT, serve, browser, open, cli, fingerprint, tableFrequencies, sig4 } from "./harness.mjs";
+import { ROOT, serve, browser, open, cli, fingerprint, tableFrequencies, sig4, mouseDrag, clickAt } from "./harness.mjs";
 
 const SHOTS = process.env.SHOTS || join(ROOT, "e2e", "screenshots");
 mkdirSync(SHOTS, { recursive: true });
@@ -178,6 +178,28 @@ test("design on the block: preview, reduction and band, mistuning, add, sweep, r
   await page.click("#undo");
   await page.waitForFunction(() => JSON.parse(window.__damperlab.model()).bodies.length === 1);
   assert.equal((await model(page)).bodies.length, 1);
+  assert.deepEqual(errors, []);
+});
+
+test("designing on a model without a load says there is nothing to reduce yet, then reports once a force acts", async () => {
+  const { page, errors } = await open(context, server.url);
+  await page.click("#new-model");
+  await page.click('[data-tool="body"]');
+  await mouseDrag(page, [-0.2, -0.1], [0.2, 0.1], { steps: 10 });
+  await page.click('[data-tool="bushing"]');
+  await clickAt(page, -0.2, -0.1);
+  await clickAt(page, 0.2, -0.1);
+  await page.keyboard.press("Escape");
+  await page.click("#designer-open");
+  await page.waitForSelector("#designer-effect-undriven");
+  assert.match(await page.locator("#designer-effect-undriven").textContent(), /Nothing drives the model yet/);
+  assert.equal(await page.locator("#designer-reduction").count(), 0);
+  // A vertical force on the block: the figures replace the note.
+  await page.click('[data-tool="force"]');
+  await clickAt(page, 0, 0);
+  await page.waitForSelector("#designer-reduction");
+  assert.equal(await page.locator("#designer-effect-undriven").count(), 0);
+  assert.match(await page.locator("#designer-reduction").textContent(), /%/);
   assert.deepEqual(errors, []);
 });
 
