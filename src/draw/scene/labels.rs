@@ -251,17 +251,6 @@ fn place_one(
 mod tests {
     use super::*;
 
-    fn item(prim: Prim, style: Style) -> Item {
-        Item {
-            prim,
-            style,
-            target: None,
-            selected: false,
-            handle: None,
-            weight: None,
-        }
-    }
-
     #[test]
     fn segments_through_boxes() {
         let r = [10.0, 10.0, 20.0, 20.0];
@@ -282,7 +271,7 @@ mod tests {
     fn a_point_label_moves_off_a_spring_that_crosses_its_first_side() {
         // An output at (100, 100) with a coil rising just right of it: its label goes left.
         let label = |x: f64| {
-            item(
+            Item::new(
                 Prim::Text {
                     at: [x, 100.0],
                     text: "frame".to_owned(),
@@ -291,14 +280,14 @@ mod tests {
                 Style::OutputLabel,
             )
         };
-        let marker = item(
+        let marker = Item::new(
             Prim::Circle {
                 centre: [100.0, 100.0],
                 radius: 4.0,
             },
             Style::Output,
         );
-        let coil = item(
+        let coil = Item::new(
             Prim::Polyline(vec![[115.0, 40.0], [118.0, 100.0], [115.0, 160.0]]),
             Style::Spring,
         );

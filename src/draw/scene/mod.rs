@@ -123,6 +123,18 @@ pub const WEIGHT_PX: f64 = 5.0;
 pub const SHARE_LABEL: f64 = 0.1;
 
 impl Item {
+    /// An item of `style` that draws no element, is not selected and is no handle.
+    pub fn new(prim: Prim, style: Style) -> Item {
+        Item {
+            prim,
+            style,
+            target: None,
+            selected: false,
+            handle: None,
+            weight: None,
+        }
+    }
+
     /// How much wider than its style this item is drawn (px): a spring's strain-energy
     /// weight. Hit-testing widens it by the same, so what looks thick is as easy to click.
     pub fn extra_width(&self) -> f64 {
@@ -374,12 +386,8 @@ pub fn build(input: &SceneInput) -> Scene {
     {
         for (handle, prim) in handles(input.file, input.model, input.view, target) {
             s.items.push(Item {
-                prim,
-                style: Style::Handle,
-                target: None,
-                selected: false,
                 handle: Some(handle),
-                weight: None,
+                ..Item::new(prim, Style::Handle)
             });
         }
     }
@@ -415,14 +423,7 @@ fn grid(input: &SceneInput, s: &mut Scene) {
         }
     }
     for (segments, style) in [(lines, Style::Grid), (axes, Style::GridAxis)] {
-        s.items.push(Item {
-            prim: Prim::Segments(segments),
-            style,
-            target: None,
-            selected: false,
-            handle: None,
-            weight: None,
-        });
+        s.items.push(Item::new(Prim::Segments(segments), style));
     }
 }
 

@@ -200,14 +200,7 @@ impl Painter {
 /// The overlay's draft, snap mark and read-out, drawn over the scene; the read-out stays inside
 /// the view even when the pointer leaves it.
 fn overlay_items(overlay: &Overlay, size: [f64; 2], scene: &mut Scene) {
-    let item = |prim, style| Item {
-        prim,
-        style,
-        target: None,
-        selected: false,
-        handle: None,
-        weight: None,
-    };
+    let item = Item::new;
     for prim in &overlay.draft {
         scene.items.push(item(prim.clone(), Style::Draft));
     }
