@@ -8,7 +8,7 @@ import assert from "node:assert/strict";
 import { mkdirSync } from "node:fs";
 import { join } from "node:path";
 import { execFileSync } from "node:child_process";
-import { ROOT, serve, browser, open, cli, fingerprint, tableFrequencies, sig4, mouseDrag, clickAt } from "./harness.mjs";
+import { ROOT, serve, browser, open, cli, fingerprint, tableFrequencies, sig4, clickAt, drawBlockOnBushings } from "./harness.mjs";
 
 const SHOTS = process.env.SHOTS || join(ROOT, "e2e", "screenshots");
 mkdirSync(SHOTS, { recursive: true });
@@ -183,12 +183,7 @@ test("design on the block: preview, reduction and band, mistuning, add, sweep, r
 
 test("designing on a model without a load says there is nothing to reduce yet, then reports once a force acts", async () => {
   const { page, errors } = await open(context, server.url);
-  await page.click("#new-model");
-  await page.click('[data-tool="body"]');
-  await mouseDrag(page, [-0.2, -0.1], [0.2, 0.1], { steps: 10 });
-  await page.click('[data-tool="bushing"]');
-  await clickAt(page, -0.2, -0.1);
-  await clickAt(page, 0.2, -0.1);
+  await drawBlockOnBushings(page);
   await page.keyboard.press("Escape");
   await page.click("#designer-open");
   await page.waitForSelector("#designer-effect-undriven");

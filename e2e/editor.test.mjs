@@ -7,6 +7,7 @@ import { mkdirSync, writeFileSync } from "node:fs";
 import { join } from "node:path";
 import {
   ROOT, serve, browser, open, tableFrequencies, cli, sig4, toClient, mouseDrag, clickAt, touchDrag, tableChanged,
+  drawBlockOnBushings,
 } from "./harness.mjs";
 
 const SHOTS = process.env.SHOTS || join(ROOT, "e2e", "screenshots");
@@ -107,14 +108,9 @@ test("from a new model: draw a body, put bushings under it, type the numbers, an
 
 test("every tool with the pointer: a second body, a coil spring, a dashpot, the motors, an output, a guide, delete", async () => {
   const { page, errors } = await open(context, server.url);
-  await page.click("#new-model");
-  await page.click('[data-tool="body"]');
-  await mouseDrag(page, [-0.2, -0.1], [0.2, 0.1], { steps: 10 });
+  await drawBlockOnBushings(page);
   await page.click('[data-tool="body"]');
   await mouseDrag(page, [-0.05, 0.2], [0.05, 0.25], { steps: 10 });
-  await page.click('[data-tool="bushing"]');
-  await clickAt(page, -0.2, -0.1);
-  await clickAt(page, 0.2, -0.1);
   // Press on one point, release on another: from the big body's top to the small one's foot.
   await page.click('[data-tool="coil"]');
   await mouseDrag(page, [0, 0.1], [0, 0.2], { steps: 6 });

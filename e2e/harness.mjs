@@ -155,6 +155,18 @@ export async function clickAt(page, x, y) {
   await page.mouse.click(p.x, p.y);
 }
 
+/// From a new model, with the pointer: a 0.4 × 0.2 m block dragged out at the origin and two
+/// bushings under its bottom corners (the body and bushing tools; the bushing tool stays on).
+export async function drawBlockOnBushings(page) {
+  await page.click("#new-model");
+  await page.click('[data-tool="body"]');
+  await mouseDrag(page, [-0.2, -0.1], [0.2, 0.1], { steps: 10 });
+  await page.click('[data-tool="bushing"]');
+  await clickAt(page, -0.2, -0.1);
+  await clickAt(page, 0.2, -0.1);
+  await page.waitForFunction(() => JSON.parse(window.__damperlab.model()).springs.length === 2);
+}
+
 /// A one-finger drag between two model points, as real touch events (the browser makes them
 /// pointer events of type "touch").
 export async function touchDrag(page, from, to, steps = 8) {
