@@ -166,6 +166,21 @@ test("every tool with the pointer: a second body, a coil spring, a dashpot, the 
   assert.deepEqual(errors, []);
 });
 
+test("a model whose loads are all periodic: the chart and the run-up say where their response is", async () => {
+  const { page, errors } = await open(context, server.url);
+  await page.selectOption("#model-select", "engine-mount");
+  await page.waitForFunction(() => JSON.parse(window.__damperlab.model()).loads?.length === 2);
+  assert.equal(await page.locator("#chart-no-load").count(), 0, "its unbalance drives the chart");
+  // Delete the unbalance: the periodic mass forces remain, which the chart does not apply.
+  await page.click("#part-load1");
+  await page.click('.inspector button:has-text("Delete")');
+  await page.waitForFunction(() => JSON.parse(window.__damperlab.model()).loads.length === 1);
+  assert.match(await page.locator("#chart-no-load").textContent(), /loads are periodic.*Periodic load/);
+  assert.match(await page.locator("#sweep-undriven").textContent(), /loads are periodic/);
+  assert.ok(await page.isDisabled("#runup-run"));
+  assert.deepEqual(errors, []);
+});
+
 test("dragging a body changes the table; undo twice brings back the earlier values", async () => {
   const { page, errors } = await open(context, server.url);
   const original = await tableFrequencies(page);

@@ -97,11 +97,13 @@ fn a_drawn_body_gets_its_mass_from_a_plate_and_derives_its_inertia() {
 
 #[wasm_bindgen_test(unsupported = test)]
 fn the_chart_of_a_model_without_a_load_says_what_would_drive_it() {
-    use damperlab::draw::advice::undriven;
+    use damperlab::draw::advice::{Undriven, undriven};
     // An empty model: the modes table speaks, the chart does not.
     assert_eq!(undriven(&new_model().model()), None);
     let s = one_block();
-    let note = undriven(&s.model()).expect("a body without a load");
+    let why = undriven(&s.model()).expect("a body without a load");
+    assert_eq!(why, Undriven::NoLoad);
+    let note = why.chart();
     assert!(
         note.contains("Force (F)") && note.contains("Unbalance pair (U)"),
         "{note}"
@@ -133,6 +135,16 @@ fn the_chart_of_a_model_without_a_load_says_what_would_drive_it() {
         },
     );
     assert_eq!(undriven(&t.model()), None, "a force drives it");
+    // The engine on its mounts without its unbalance: a periodic load only, which the chart
+    // and the run-up do not apply (the glass box's Periodic load view does).
+    let (mut file, model) = damperlab::catalog::load("engine-mount").unwrap();
+    assert_eq!(undriven(&model), None);
+    file.loads.retain(|l| l.kind == LoadKind::Periodic);
+    let m = Model::check(&file).unwrap();
+    assert_eq!(undriven(&m), Some(Undriven::PeriodicOnly));
+    assert!(Undriven::PeriodicOnly.chart().contains("Periodic load"));
+    let a = Analysis::new(&m).unwrap();
+    assert!(a.assembly.harmonic_forces(&m).is_zero());
 }
 
 #[wasm_bindgen_test(unsupported = test)]

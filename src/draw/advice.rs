@@ -5,7 +5,7 @@
 //! ([`crate::solver::energy`]), and which mount sits off its body. Modes are numbered from 1.
 
 use super::format::sig;
-use crate::model::{Axis, End, LinkKind, Model, ModelFile, Shape};
+use crate::model::{Axis, End, LinkKind, LoadSpec, Model, ModelFile, Shape};
 use crate::solver::{Analysis, Energy, Uncoupled};
 
 /// Springs whose shares agree to this fraction of the largest are named together (the two
@@ -144,13 +144,67 @@ pub fn missing(model: &Model, analysis: &Analysis) -> Option<String> {
     ))
 }
 
-/// A sentence for the chart of a model that nothing drives (it has bodies but no load), whose
-/// frequency response is therefore zero everywhere; `None` when some load acts, or when there
-/// is no body yet (the modes table says that).
-pub fn undriven(model: &Model) -> Option<&'static str> {
-    (model.loads.is_empty() && !model.bodies.is_empty()).then_some(
-        "Nothing drives this model yet, so it does not respond: add a Force (F) or an Unbalance pair (U) from the toolbar, and its frequency response appears here. The natural frequencies need no load.",
-    )
+/// Why a model's frequency response is zero at every frequency: it has bodies but no harmonic
+/// load (a force or an unbalance), the only loads the chart, the run-up and the designer's
+/// figures apply.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Undriven {
+    /// No load at all.
+    NoLoad,
+    /// Periodic loads only: their response is the glass box's Periodic load view.
+    PeriodicOnly,
+}
+
+impl Undriven {
+    /// What the chart says in place of a response.
+    pub fn chart(self) -> &'static str {
+        match self {
+            Undriven::NoLoad => {
+                "Nothing drives this model yet, so it does not respond: add a Force (F) or an Unbalance pair (U) from the toolbar, and its frequency response appears here. The natural frequencies need no load."
+            }
+            Undriven::PeriodicOnly => {
+                "This chart is the response to harmonic loads (forces and unbalances), and this model's loads are periodic: their response is in “Inside the analysis” → Periodic load. The dotted lines mark their harmonics."
+            }
+        }
+    }
+
+    /// Why the run-up's buttons are disabled.
+    pub fn runup(self) -> &'static str {
+        match self {
+            Undriven::NoLoad => "A run-up needs a load: add a force or an unbalance pair first.",
+            Undriven::PeriodicOnly => {
+                "A run-up applies the harmonic loads (forces and unbalances), and this model's loads are periodic."
+            }
+        }
+    }
+
+    /// What the designer says in place of its figures (the damper is sized all the same).
+    pub fn designer(self) -> &'static str {
+        match self {
+            Undriven::NoLoad => {
+                "Nothing drives the model yet, so there is no response to reduce: add a force or an unbalance pair, and what the damper does to it shows here. The damper is sized all the same."
+            }
+            Undriven::PeriodicOnly => {
+                "These figures compare the responses to harmonic loads, and this model's loads are periodic: see what the damper does to them in “Inside the analysis” → Periodic load once it is added. The damper is sized all the same."
+            }
+        }
+    }
+}
+
+/// Whether nothing in `model` gives a frequency response (see [`Undriven`]); `None` when a
+/// harmonic load acts, or when there is no body yet (the modes table says that).
+pub fn undriven(model: &Model) -> Option<Undriven> {
+    let harmonic = model
+        .loads
+        .iter()
+        .any(|l| matches!(l.kind, LoadSpec::Harmonic { .. }));
+    if model.bodies.is_empty() || harmonic {
+        None
+    } else if model.loads.is_empty() {
+        Some(Undriven::NoLoad)
+    } else {
+        Some(Undriven::PeriodicOnly)
+    }
 }
 
 /// A spring's or dashpot's point that lies off the body it acts on: the body then acts through

@@ -222,7 +222,7 @@ pub fn draw(
                 .color(&RGBColor(90, 90, 90))
                 .pos(Pos::new(HPos::Center, VPos::Center));
             amp.draw_series(std::iter::once(Text::new(
-                "0 at every frequency: the loads do not move these outputs",
+                "0 at every frequency: no harmonic load moves these outputs",
                 (0.5 * (f0 + f1), 0.5 * (y0 + y1)),
                 style,
             )))

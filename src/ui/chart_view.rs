@@ -518,8 +518,8 @@ pub fn ChartView(props: &Props) -> Html {
                     aria-valuemin={sig(sweep.f_min_hz, 6)} aria-valuemax={sig(sweep.f_max_hz, 6)}
                     aria-valuenow={sig(r.excitation_hz, 6)} aria-valuetext={valuetext}
                     onpointerdown={on_down} onpointermove={on_move} onpointerup={on_up} onpointercancel={on_cancel} onkeydown={on_key} />
-                { for crate::draw::advice::undriven(&r.model).map(|text| html! {
-                    <p class="chart-empty" id="chart-no-load" role="status">{ text }</p>
+                { for crate::draw::advice::undriven(&r.model).map(|why| html! {
+                    <p class="chart-empty" id="chart-no-load" role="status">{ why.chart() }</p>
                 }) }
                 <p class="chart-note small" id="chart-note" role="status" hidden={note.is_none()}>{ (*note).clone().unwrap_or_default() }</p>
                 <p class="visually-hidden" id="chart-keys">{ "Amplitude and phase against frequency. Drag the cursor, or on the chart: arrow keys step, P and Shift+P go to the next and previous peak, N and Shift+N to the next and previous notch, Home and End to the ends." }</p>

@@ -331,11 +331,12 @@ fn effects_block(r: &Results, state: &StateHandle, den_hartog: bool) -> Html {
             state.dispatch(Action::SetDesigner(next));
         })
     };
+    // Without a harmonic load the response is zero with and without the damper: nothing to
+    // compare (a normal state of a model being built, not an error).
+    let undriven = crate::draw::advice::undriven(&r.model);
     let body = match &view.effects {
-        // Without a load the response is zero with and without the damper: nothing to compare
-        // (a normal state of a model being built, not an error).
-        _ if crate::draw::advice::undriven(&r.model).is_some() => html! {
-            <p class="small muted" id="designer-effect-undriven">{ "Nothing drives the model yet, so there is no response to reduce: add a force or an unbalance pair, and what the damper does to it shows here. The damper is sized all the same." }</p>
+        _ if undriven.is_some() => html! {
+            <p class="small muted" id="designer-effect-undriven">{ undriven.map(|u| u.designer()) }</p>
         },
         Ok(e) => {
             let c = &e.at;

@@ -367,8 +367,8 @@ pub fn SweepPanel(props: &Props) -> Html {
     });
     let stale = shown.is_some() && fresh.is_none();
     // Nothing to sweep or integrate without a load (the chart says what to add).
-    let undriven = crate::draw::advice::undriven(&r.model).is_some();
-    let idle = analysis.is_none() || undriven;
+    let undriven = crate::draw::advice::undriven(&r.model);
+    let idle = analysis.is_none() || undriven.is_some();
     // The device's motors (unbalances, whose force grows with the speed squared) run up in
     // speed; a model driven by forces alone is swept in frequency.
     let motors = r.model.loads.iter().any(|l| {
@@ -380,7 +380,7 @@ pub fn SweepPanel(props: &Props) -> Html {
             }
         )
     });
-    let (heading, sweep_label) = if motors || undriven {
+    let (heading, sweep_label) = if motors || undriven.is_some() {
         ("Run-up: the motors' speed swept", "▶ Sweep the speed")
     } else {
         (
@@ -402,8 +402,8 @@ pub fn SweepPanel(props: &Props) -> Html {
                     <output for="sweep-duration">{ format!(" {} s", *duration) }</output>
                 </label>
             </div>
-            if undriven {
-                <p class="small muted" id="sweep-undriven">{ "A run-up needs a load: add a force or an unbalance pair first." }</p>
+            if let Some(why) = undriven {
+                <p class="small muted" id="sweep-undriven">{ why.runup() }</p>
             }
             { readout }
             <div class="button-row">
