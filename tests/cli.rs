@@ -620,3 +620,42 @@ fn link_of_a_builtin_and_of_an_edited_model() {
         "{out}"
     );
 }
+
+/// A model that nothing drives answers zeros with a note on stderr saying why: no load at all,
+/// or periodic loads only (which `frf` does not apply); a driven model has no note.
+#[test]
+fn frf_notes_a_model_without_a_harmonic_load() {
+    let dir = temp_dir("undriven");
+    let unloaded = dir.join("unloaded.json");
+    std::fs::write(
+        &unloaded,
+        r#"{"format": "damperlab-model", "version": 1,
+            "bodies": [{"id": "b", "mass": 2, "position": [0, 0], "guide": ["y"]}],
+            "springs": [{"id": "s", "kind": "bushing", "from": "ground", "to": "b", "at": [0, 0], "kx": 0, "ky": 800}]}"#,
+    )
+    .unwrap();
+    let (code, out, err) = damperlab(&["frf", unloaded.to_str().unwrap(), "--at", "1,3"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(err.contains("no load, so its response is 0"), "{err}");
+    assert!(
+        out.lines()
+            .skip(3)
+            .all(|l| l.split_whitespace().nth(1) == Some("0")),
+        "{out}"
+    );
+    // The engine without its unbalance: its periodic mass forces only.
+    let (mut file, _) = damperlab::catalog::load("engine-mount").unwrap();
+    file.loads
+        .retain(|l| l.kind == damperlab::model::LoadKind::Periodic);
+    let periodic = dir.join("periodic.json");
+    std::fs::write(&periodic, file.to_json()).unwrap();
+    let (code, _, err) = damperlab(&["frf", periodic.to_str().unwrap(), "--at", "10"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        err.contains("all periodic") && err.contains("damperlab periodic"),
+        "{err}"
+    );
+    let (_, _, err) = damperlab(&["frf", "models/engine-mount.json", "--at", "10"]);
+    assert!(!err.contains("note"), "{err}");
+    std::fs::remove_dir_all(dir).ok();
+}

@@ -525,6 +525,15 @@ fn frf(args: &FrfArgs) -> Result<String, Failure> {
             return Err(Failure::usage("--at: too many frequencies"));
         }
     }
+    match crate::draw::advice::undriven(&model) {
+        Some(crate::draw::advice::Undriven::NoLoad) => eprintln!(
+            "damperlab: note: the model has no load, so its response is 0 at every frequency"
+        ),
+        Some(crate::draw::advice::Undriven::PeriodicOnly) => eprintln!(
+            "damperlab: note: the model's loads are all periodic, which `frf` does not apply (it applies forces and unbalances), so its response is 0 at every frequency; `damperlab periodic` gives theirs"
+        ),
+        None => {}
+    }
     // The response does not need the damped modes; only a refined sweep does, for its poles.
     let mut analysis = Analysis::for_response(&model)?;
     if args.at.is_none()
