@@ -637,10 +637,11 @@ fn frf_notes_a_model_without_a_harmonic_load() {
     let (code, out, err) = damperlab(&["frf", unloaded.to_str().unwrap(), "--at", "1,3"]);
     assert_eq!(code, 0, "{err}");
     assert!(err.contains("no load, so its response is 0"), "{err}");
+    // Amplitude 0 and no phase on every row.
     assert!(
         out.lines()
             .skip(3)
-            .all(|l| l.split_whitespace().nth(1) == Some("0")),
+            .all(|l| l.split_whitespace().skip(1).collect::<Vec<_>>() == ["0", "—"]),
         "{out}"
     );
     // The engine without its unbalance: its periodic mass forces only.

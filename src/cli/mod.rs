@@ -626,12 +626,17 @@ fn frf(args: &FrfArgs) -> Result<String, Failure> {
     ))
 }
 
-/// Two table cells: the amplitude and the phase (degrees) of a complex value, or "resonance".
+/// Two table cells: the amplitude and the phase (degrees) of a complex value, or "resonance";
+/// a motion of exactly zero has no phase ("—", as the page shows none).
 fn push_amplitude_phase(row: &mut Vec<String>, value: Option<crate::model::C64>) {
     match value {
         Some(v) => {
             row.push(fmt_num(v.norm()));
-            row.push(format!("{:.1}", v.arg().to_degrees()));
+            row.push(if v.norm() > 0.0 {
+                format!("{:.1}", v.arg().to_degrees())
+            } else {
+                "—".to_owned()
+            });
         }
         None => {
             row.push("resonance".to_owned());
