@@ -100,7 +100,10 @@ test("from a new model: draw a body, put bushings under it, type the numbers, an
   // A force alone is swept in frequency; the device's motors run up in speed.
   assert.match(await page.locator("#sweep-heading").textContent(), /forcing frequency swept/);
   await page.waitForFunction(() =>
-    [...document.querySelectorAll("#chart-readout .readout-value")].some((e) => !/^0 (m|rad),/.test(e.textContent)));
+    [...document.querySelectorAll("#chart-readout .readout-value")].some((e) => !/^0 (m|rad)[:,]/.test(e.textContent)));
+  // A centred vertical force: the sway and the rock are exactly zero, and say so (no phase).
+  const readings = await page.$$eval("#chart-readout .readout-value", (es) => es.map((e) => e.textContent));
+  assert.deepEqual(readings.map((t) => /^0 (m|rad): no harmonic load moves it$/.test(t)), [true, false, true], readings.join(" | "));
   await page.keyboard.press("Escape");
   await page.screenshot({ path: join(SHOTS, "10b-editor-force-added.png") });
   assert.deepEqual(errors, []);

@@ -407,7 +407,7 @@ pub fn ChartView(props: &Props) -> Html {
     let value_at_cursor = |probe: &crate::model::Probe| -> String {
         match reading_at_cursor(probe) {
             Reading::Value(amplitude, phase) if phase.is_empty() => {
-                format!("{amplitude}: the load does not move it")
+                format!("{amplitude}: no harmonic load moves it")
             }
             Reading::Value(amplitude, phase) => format!("{amplitude}, phase {phase}°"),
             Reading::Unbounded => "resonance: unbounded, no damping acts".to_owned(),
