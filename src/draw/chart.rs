@@ -114,9 +114,12 @@ pub fn draw(
         // at most `room` ticks puts them at least the plot's height / `room` apart, here 1.5
         // lines (a log axis of a few decades keeps every other decade rather than one).
         let room = (f64::from(ys.end - ys.start) / dpr / (1.5 * text_px)).floor() as usize;
+        // A panel of nothing but zeros has no scale to read (its range is a placeholder).
         amp.configure_mesh()
             .x_labels(0)
-            .y_labels(if log {
+            .y_labels(if panel.silent {
+                0
+            } else if log {
                 (decades + 1).min(room.max(2))
             } else {
                 6.min(room.max(2))
