@@ -218,8 +218,7 @@ fn clip_point(v: Option<C64>, f_hz: f64, cap: f64) -> (CurvePoint, bool, bool) {
             let point = CurvePoint {
                 f_hz,
                 amplitude: a.min(cap),
-                // A motion of exactly zero has no phase.
-                phase_deg: (a > 0.0).then(|| phase_deg(c)),
+                phase_deg: motion_phase_deg(c),
                 clipped,
             };
             (point, clipped, false)
@@ -409,6 +408,12 @@ pub fn marker_note(data: &ChartData, mode: usize, f_hz: f64) -> String {
 pub fn phase_deg(c: C64) -> f64 {
     let d = c.arg().to_degrees();
     if d <= -180.0 { d + 360.0 } else { d }
+}
+
+/// [`phase_deg`] of a motion, `None` when it is exactly zero (a motion that does not exist has
+/// no phase): what the chart draws and its read-out shows.
+pub fn motion_phase_deg(c: C64) -> Option<f64> {
+    (c.norm() > 0.0).then(|| phase_deg(c))
 }
 
 /// The plotting area of a drawn chart, for turning a pointer's x into a frequency.

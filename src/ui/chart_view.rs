@@ -16,7 +16,8 @@ use crate::doc::{Action, Edit, Target};
 use crate::draw::canvas::Legibility;
 use crate::draw::chart::{CURVE_COLOURS, CURVE_DASHES};
 use crate::draw::chart_data::{
-    ChartData, ChartGeometry, Comparison, Role, chart_data, marker_note, output_name, phase_deg,
+    ChartData, ChartGeometry, Comparison, Role, chart_data, marker_note, motion_phase_deg,
+    output_name,
 };
 use crate::draw::cursor::Extreme;
 use crate::draw::design::parse_speed;
@@ -394,11 +395,7 @@ pub fn ChartView(props: &Props) -> Html {
             Some(x) => {
                 let y = x * view.quantity.factor(w);
                 let unit = view.quantity.unit(probe.axis == Axis::Rz);
-                let phase = if y.norm() > 0.0 {
-                    sig(phase_deg(y), 3)
-                } else {
-                    String::new()
-                };
+                let phase = motion_phase_deg(y).map_or(String::new(), |d| sig(d, 3));
                 Reading::Value(with_unit(y.norm(), unit), phase)
             }
             None => Reading::Unbounded,

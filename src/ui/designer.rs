@@ -333,12 +333,11 @@ fn effects_block(r: &Results, state: &StateHandle, den_hartog: bool) -> Html {
     };
     // Without a harmonic load the response is zero with and without the damper: nothing to
     // compare (a normal state of a model being built, not an error).
-    let undriven = crate::draw::advice::undriven(&r.model);
-    let body = match &view.effects {
-        _ if undriven.is_some() => html! {
-            <p class="small muted" id="designer-effect-undriven">{ undriven.map(|u| u.designer()) }</p>
+    let body = match (crate::draw::advice::undriven(&r.model), &view.effects) {
+        (Some(why), _) => html! {
+            <p class="small muted" id="designer-effect-undriven">{ why.designer() }</p>
         },
-        Ok(e) => {
+        (None, Ok(e)) => {
             let c = &e.at;
             let (band, low, high) = match &e.band {
                 Ok(Some(b)) => (band_text(b), sig(b.low_hz(), 6), sig(b.high_hz(), 6)),
@@ -368,7 +367,9 @@ fn effects_block(r: &Results, state: &StateHandle, den_hartog: bool) -> Html {
                 </dl>
             }
         }
-        Err(why) => html! { <p class="field-error" id="designer-effect-error">{ why.clone() }</p> },
+        (None, Err(why)) => {
+            html! { <p class="field-error" id="designer-effect-error">{ why.clone() }</p> }
+        }
     };
     let note = view.preview.then(|| {
         html! {
