@@ -83,12 +83,17 @@ test("the 500-body chain: analysed in the worker, input answered meanwhile, a ne
   assert.ok(median(delays) < 100, `input delay median ${median(delays)} ms`);
   assert.ok(Math.max(...delays) < 100, `input delay max ${Math.max(...delays)} ms`);
 
-  // The results come, of the newest model only: one analysis delivered, 1500 modes.
+  // The results come, of the newest model only: one analysis delivered, 1500 modes, the table
+  // filled a chunk of rows per task (the longest task from here to the full table is printed).
+  await page.evaluate(() => { window.__longTasks = []; });
   await page.waitForSelector("#analysing", { state: "detached", timeout: 900000 });
   const ms = await page.evaluate(() => window.__damperlab.lastWorkerMs);
   console.log(`500-body chain: the worker's analysis took ${(ms / 1000).toFixed(1)} s`);
   assert.equal(await page.evaluate(() => window.__damperlab.workerAnalyses), 1);
+  await page.waitForSelector('#modes-table[aria-busy="false"]', { timeout: 30000 });
   assert.equal(await page.$$eval("#modes-table tbody tr", (r) => r.length), 1500);
+  const arrival = await page.evaluate(() => [...window.__longTasks]);
+  console.log(`500-body chain: its results shown in tasks of at most ${Math.max(0, ...arrival).toFixed(0)} ms (long tasks: ${arrival.map((t) => t.toFixed(0)).join(", ")} ms)`);
   const edited = JSON.parse(await page.evaluate(() => window.__damperlab.model()));
   assert.ok(Object.values(edited.springs[0]).flat().includes(base * 1.5), "the edit is not in the model");
   // Then the mode animates: how fast the page paints 500 bodies.

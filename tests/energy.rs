@@ -7,7 +7,7 @@ use std::f64::consts::TAU;
 
 use common::{assert_close, builtin, model, random_model};
 use damperlab::model::Model;
-use damperlab::solver::{Analysis, Assembly, Energy, Modes, uncoupled};
+use damperlab::solver::{Analysis, Assembly, Energy, Modes, mode_energy, mode_springs, uncoupled};
 use wasm_bindgen_test::wasm_bindgen_test;
 
 fn energy_of(m: &Model) -> (Analysis, Energy) {
@@ -380,6 +380,46 @@ fn repeated_frequency_shares_do_not_depend_on_the_basis() {
             assert_close(springs[1].share, 500.0 / 3500.0, 1e-9);
         }
     }
+}
+
+/// One mode's energy on its own (what a view of the animated mode, or one row of the frequency
+/// table, computes) is exactly the whole model's entry for that mode: same shares to the bit,
+/// same group, for simple and repeated frequencies and rigid-body modes; nothing past the end.
+#[wasm_bindgen_test(unsupported = test)]
+fn one_mode_alone_is_its_entry_of_the_whole() {
+    let mut list = models_under_test();
+    list.push((
+        "repeated".to_owned(),
+        model(
+            r#"{"format": "damperlab-model", "version": 1,
+            "bodies": [{"id": "disc", "mass": 3.0, "position": [0.1, 0.2], "shape": {"circle": 0.1}}],
+            "springs": [{"id": "hub", "kind": "bushing", "from": "ground", "to": "disc", "at": [0.1, 0.2], "angle_deg": 17, "kx": 3000, "ky": 3000, "kr": 2},
+                        {"id": "tie", "kind": "bushing", "from": "ground", "to": "disc", "at": [0.1, 0.2], "kx": 500, "ky": 500, "kr": 1}]}"#,
+        ),
+    ));
+    let (mut repeated, mut rigid) = (0, 0);
+    for (name, m) in list {
+        let (a, e) = energy_of(&m);
+        for (i, whole) in e.modes.iter().enumerate() {
+            let alone = mode_energy(&m, &a.assembly, &a.modes, i);
+            assert_eq!(alone.as_ref(), Some(whole), "{name}, mode {}", i + 1);
+            assert_eq!(
+                mode_springs(&a.assembly, &a.modes, i),
+                whole.springs,
+                "{name}, mode {}",
+                i + 1
+            );
+            repeated += usize::from(whole.is_repeated());
+            rigid += usize::from(a.modes.rigid[i]);
+        }
+        let past = a.modes.len();
+        assert_eq!(mode_energy(&m, &a.assembly, &a.modes, past), None, "{name}");
+        assert_eq!(mode_springs(&a.assembly, &a.modes, past), None, "{name}");
+    }
+    assert!(
+        repeated >= 2 && rigid >= 1,
+        "the models cover repeated frequencies ({repeated}) and rigid-body modes ({rigid})"
+    );
 }
 
 /// The paper's sizing estimate on Rao's car (guided in y and rz, m = 1000 kg, J = 810 kg·m²,

@@ -774,8 +774,9 @@ fn labels_never_overprint_and_the_fit_shows_everything() {
 fn springs_are_drawn_by_their_strain_energy_and_hit_as_drawn() {
     let (file, model) = damperlab::catalog::load("paper-block-damper").unwrap();
     let a = Analysis::new(&model).unwrap();
-    let energy = damperlab::solver::Energy::new(&model, &a.assembly, &a.modes);
-    let weights = damperlab::draw::glass::spring_weights(&energy, 1).unwrap();
+    // Mode 2's energy alone, as the page derives it for the animated mode.
+    let mode = damperlab::solver::mode_energy(&model, &a.assembly, &a.modes, 1).unwrap();
+    let weights = damperlab::draw::glass::spring_weights(&mode).unwrap();
     let view = ViewTransform::fit(model_bounds(&file, &model), [800.0, 500.0], 30.0);
     let probes = chart_probes(&model);
     let s = scene::build(&SceneInput {

@@ -6,7 +6,7 @@
 
 use super::format::sig;
 use crate::model::{Axis, End, LinkKind, LoadSpec, Model, ModelFile, Shape};
-use crate::solver::{Analysis, Energy, Uncoupled};
+use crate::solver::{Analysis, Energy, ModeEnergy, Uncoupled};
 
 /// Springs whose shares agree to this fraction of the largest are named together (the two
 /// mounts of a symmetric machine).
@@ -23,7 +23,11 @@ const UNCOUPLED: f64 = 1e-6;
 /// stiffnesses by the same factor); the figure is the first-order `f · share / 2` per unit
 /// factor. `None` for a rigid-body mode (no spring holds it) or a model without springs.
 pub fn raise_mode(model: &Model, energy: &Energy, i: usize) -> Option<String> {
-    let mode = energy.modes.get(i)?;
+    raise(model, energy.modes.get(i)?, i)
+}
+
+/// [`raise_mode`] from mode i's own energy (see [`crate::solver::mode_energy`]).
+pub fn raise(model: &Model, mode: &ModeEnergy, i: usize) -> Option<String> {
     // The largest share and the springs within a tie of it, in model order: the head of
     // `Energy::sensitivities`'s ranking, without its sort (which would cost the page).
     let shares = mode.springs.as_ref()?;

@@ -11,7 +11,7 @@ use nalgebra::DMatrix;
 use super::format::{eng, sig};
 use super::method::{EntrySource, LinkStep, MethodSteps, ModalAmplitude, Scale, Table};
 use crate::model::{Axis, Model};
-use crate::solver::{Energy, Modes, Uncoupled};
+use crate::solver::{Energy, ModeEnergy, Modes, SpringEnergy, Uncoupled};
 use crate::sort::ascending;
 
 /// The most rows (and columns) a matrix table shows at once: a 30-body chain has 90 DOFs,
@@ -353,7 +353,11 @@ pub fn sizing_table(estimates: &[Uncoupled], modes: &Modes) -> Table {
 /// `"left 62 %"`, or `"left, right 50 % each"` when springs share it equally (a symmetric
 /// machine's mounts, to rounding); `None` for a rigid-body mode.
 pub fn dominant(model: &Model, energy: &Energy, i: usize) -> Option<String> {
-    let shares = energy.modes.get(i)?.springs.as_ref()?;
+    dominant_of(model, energy.modes.get(i)?.springs.as_ref()?)
+}
+
+/// [`dominant`] from one mode's springs' parts (see [`crate::solver::mode_springs`]).
+pub fn dominant_of(model: &Model, shares: &[SpringEnergy]) -> Option<String> {
     let top = shares.iter().map(|e| e.share).fold(0.0, f64::max);
     let tied: Vec<&str> = shares
         .iter()
@@ -371,8 +375,8 @@ pub fn dominant(model: &Model, energy: &Energy, i: usize) -> Option<String> {
 
 /// Each spring's share of mode i's strain energy, for the model view's line weights; `None`
 /// for a rigid-body mode (no spring deforms) or a mode that does not exist.
-pub fn spring_weights(energy: &Energy, i: usize) -> Option<Vec<f64>> {
-    let springs = energy.modes.get(i)?.springs.as_ref()?;
+pub fn spring_weights(mode: &ModeEnergy) -> Option<Vec<f64>> {
+    let springs = mode.springs.as_ref()?;
     Some(springs.iter().map(|e| e.share).collect())
 }
 
@@ -579,9 +583,18 @@ mod tests {
     fn spring_weights_are_the_shares() {
         let (model, a, _) = steps("two-dof-absorber");
         let energy = Energy::new(&model, &a.assembly, &a.modes);
-        let w = spring_weights(&energy, 0).unwrap();
+        let w = spring_weights(&energy.modes[0]).unwrap();
         assert_eq!(w.len(), model.springs.len());
         assert!((w.iter().sum::<f64>() - 1.0).abs() < 1e-12);
-        assert_eq!(spring_weights(&energy, 99), None);
+        let free = crate::model::Model::from_json(
+            r#"{"format": "damperlab-model", "version": 1,
+                "bodies": [{"id": "a", "mass": 1, "inertia": 0.1, "position": [0, 0]}]}"#,
+        )
+        .unwrap()
+        .1;
+        let a = Analysis::new(&free).unwrap();
+        let energy = Energy::new(&free, &a.assembly, &a.modes);
+        assert!(a.modes.rigid[0]);
+        assert_eq!(spring_weights(&energy.modes[0]), None);
     }
 }

@@ -128,69 +128,10 @@ impl Energy {
     /// The strain- and kinetic-energy shares of every mode of `model`, from the solver's own
     /// assembly and modes.
     pub fn new(model: &Model, asm: &Assembly, modes: &Modes) -> Energy {
-        let n = modes.len();
-        let groups = frequency_groups(modes);
-        let mut result = Vec::with_capacity(n);
-        for group in &groups {
-            let size = group.len() as f64;
-            // The group's average of each spring's (b_{s,c}·φ)² and of each body's kinetic
-            // terms, summed mode by mode in the group's order (no per-mode copies: the
-            // 500-body chain has 1500 modes of 500 springs and bodies each).
-            let mut d = vec![[0.0; 3]; asm.spring_rows.len()];
-            let mut t = vec![[0.0; 3]; model.bodies.len()];
-            for i in group.clone() {
-                let phi = modes.shape(i);
-                let phi = phi.as_slice();
-                for (sum, link) in d.iter_mut().zip(&asm.spring_rows) {
-                    for (c, slot) in sum.iter_mut().enumerate() {
-                        let b: f64 = link
-                            .dofs
-                            .iter()
-                            .zip(&link.rows[c])
-                            .map(|(&k, a)| a * phi[k])
-                            .sum();
-                        *slot += b * b;
-                    }
-                }
-                for ((j, body), sum) in model.bodies.iter().enumerate().zip(t.iter_mut()) {
-                    let [u, v, theta] = asm.dofs.body_motion(j, phi);
-                    sum[0] += body.mass * u * u;
-                    sum[1] += body.mass * v * v;
-                    sum[2] += body.inertia * theta * theta;
-                }
-            }
-            for sum in d.iter_mut().chain(t.iter_mut()) {
-                *sum = sum.map(|v| v / size);
-            }
-            let t_total: f64 = t.iter().flatten().sum();
-            let bodies: Vec<[f64; 3]> = t
-                .iter()
-                .map(|b| b.map(|v| if t_total > 0.0 { v / t_total } else { 0.0 }))
-                .collect();
-            let springs = if modes.rigid[group.start] {
-                None
-            } else {
-                let parts: Vec<[f64; 3]> = d
-                    .iter()
-                    .zip(&asm.spring_rows)
-                    .map(|(d, link)| [0, 1, 2].map(|c| link.values[c] * d[c]))
-                    .collect();
-                let total: f64 = parts.iter().flatten().sum();
-                (total > 0.0 && total.is_finite()).then(|| {
-                    parts
-                        .iter()
-                        .zip(&d)
-                        .map(|(p, d)| {
-                            let components = p.map(|v| v / total);
-                            SpringEnergy {
-                                share: components.iter().sum(),
-                                components,
-                                d_omega2_dk: *d,
-                            }
-                        })
-                        .collect()
-                })
-            };
+        let mut result = Vec::with_capacity(modes.len());
+        for group in frequency_groups(modes) {
+            let springs = group_springs(asm, modes, &group);
+            let bodies = group_bodies(model, asm, modes, &group);
             // Each mode of a repeated frequency gets the group's shares; the last takes them.
             let last = group.end - 1;
             for i in group.start..last {
@@ -205,7 +146,7 @@ impl Energy {
                 frequency_hz: modes.frequency_hz(last),
                 springs,
                 bodies,
-                group: group.clone(),
+                group,
             });
         }
         Energy {
@@ -240,24 +181,144 @@ impl Energy {
     }
 }
 
+/// The energy of mode i alone (`None` past the last mode): what [`Energy::new`] gives for it,
+/// computed from its frequency's group only. A view of one mode (the animated one) needs no
+/// more; the 500-body chain's 1500 modes of 500 springs each take half a second all at once.
+pub fn mode_energy(model: &Model, asm: &Assembly, modes: &Modes, i: usize) -> Option<ModeEnergy> {
+    let group = group_of(modes, i)?;
+    Some(ModeEnergy {
+        frequency_hz: modes.frequency_hz(i),
+        springs: group_springs(asm, modes, &group),
+        bodies: group_bodies(model, asm, modes, &group),
+        group,
+    })
+}
+
+/// Mode i's springs' parts alone (its [`ModeEnergy::springs`]), without the bodies' kinetic
+/// energy: what the frequency table's "most strain in" needs of each mode.
+pub fn mode_springs(asm: &Assembly, modes: &Modes, i: usize) -> Option<Vec<SpringEnergy>> {
+    group_springs(asm, modes, &group_of(modes, i)?)
+}
+
+/// The springs' parts of a group's modes: the group's average of each spring's `(b_{s,c}·φ)²`,
+/// summed mode by mode in the group's order; `None` for rigid-body modes (or no strain).
+fn group_springs(asm: &Assembly, modes: &Modes, group: &Range<usize>) -> Option<Vec<SpringEnergy>> {
+    if modes.rigid[group.start] {
+        return None;
+    }
+    let size = group.len() as f64;
+    let mut d = vec![[0.0; 3]; asm.spring_rows.len()];
+    for i in group.clone() {
+        let phi = modes.shape(i);
+        let phi = phi.as_slice();
+        for (sum, link) in d.iter_mut().zip(&asm.spring_rows) {
+            for (c, slot) in sum.iter_mut().enumerate() {
+                let b: f64 = link
+                    .dofs
+                    .iter()
+                    .zip(&link.rows[c])
+                    .map(|(&k, a)| a * phi[k])
+                    .sum();
+                *slot += b * b;
+            }
+        }
+    }
+    for sum in d.iter_mut() {
+        *sum = sum.map(|v| v / size);
+    }
+    let parts: Vec<[f64; 3]> = d
+        .iter()
+        .zip(&asm.spring_rows)
+        .map(|(d, link)| [0, 1, 2].map(|c| link.values[c] * d[c]))
+        .collect();
+    let total: f64 = parts.iter().flatten().sum();
+    (total > 0.0 && total.is_finite()).then(|| {
+        parts
+            .iter()
+            .zip(&d)
+            .map(|(p, d)| {
+                let components = p.map(|v| v / total);
+                SpringEnergy {
+                    share: components.iter().sum(),
+                    components,
+                    d_omega2_dk: *d,
+                }
+            })
+            .collect()
+    })
+}
+
+/// Each body's share of the kinetic energy of a group's modes (the group's average), along
+/// global x, y and about z.
+fn group_bodies(
+    model: &Model,
+    asm: &Assembly,
+    modes: &Modes,
+    group: &Range<usize>,
+) -> Vec<[f64; 3]> {
+    let size = group.len() as f64;
+    let mut t = vec![[0.0; 3]; model.bodies.len()];
+    for i in group.clone() {
+        let phi = modes.shape(i);
+        let phi = phi.as_slice();
+        for ((j, body), sum) in model.bodies.iter().enumerate().zip(t.iter_mut()) {
+            let [u, v, theta] = asm.dofs.body_motion(j, phi);
+            sum[0] += body.mass * u * u;
+            sum[1] += body.mass * v * v;
+            sum[2] += body.inertia * theta * theta;
+        }
+    }
+    for sum in t.iter_mut() {
+        *sum = sum.map(|v| v / size);
+    }
+    let t_total: f64 = t.iter().flatten().sum();
+    t.iter()
+        .map(|b| b.map(|v| if t_total > 0.0 { v / t_total } else { 0.0 }))
+        .collect()
+}
+
+/// Whether consecutive modes `prev` and `i` share a frequency (see [`frequency_groups`]).
+fn same_frequency(modes: &Modes, lambda_max: f64, prev: usize, i: usize) -> bool {
+    let lambda = |i: usize| modes.omega[i] * modes.omega[i];
+    if modes.rigid[i] || modes.rigid[prev] {
+        modes.rigid[i] && modes.rigid[prev]
+    } else {
+        lambda(i) - lambda(prev) <= REPEATED_TOLERANCE * lambda_max
+    }
+}
+
+fn largest_lambda(modes: &Modes) -> f64 {
+    modes.omega.iter().map(|w| w * w).fold(0.0, f64::max)
+}
+
+/// The group of [`frequency_groups`] that holds mode i, found from i's neighbours.
+fn group_of(modes: &Modes, i: usize) -> Option<Range<usize>> {
+    if i >= modes.len() {
+        return None;
+    }
+    let lambda_max = largest_lambda(modes);
+    let mut start = i;
+    while start > 0 && same_frequency(modes, lambda_max, start - 1, start) {
+        start -= 1;
+    }
+    let mut end = i + 1;
+    while end < modes.len() && same_frequency(modes, lambda_max, end - 1, end) {
+        end += 1;
+    }
+    Some(start..end)
+}
+
 /// Consecutive modes of one frequency: the rigid-body modes, then elastic modes whose ω²
 /// differ by at most [`REPEATED_TOLERANCE`] of the largest.
 fn frequency_groups(modes: &Modes) -> Vec<Range<usize>> {
-    let lambda = |i: usize| modes.omega[i] * modes.omega[i];
-    let lambda_max = (0..modes.len()).map(lambda).fold(0.0, f64::max);
+    let lambda_max = largest_lambda(modes);
     let mut groups: Vec<Range<usize>> = Vec::new();
     for i in 0..modes.len() {
-        if let Some(last) = groups.last_mut() {
-            let prev = last.end - 1;
-            let same = if modes.rigid[i] || modes.rigid[prev] {
-                modes.rigid[i] && modes.rigid[prev]
-            } else {
-                lambda(i) - lambda(prev) <= REPEATED_TOLERANCE * lambda_max
-            };
-            if same {
-                last.end = i + 1;
-                continue;
-            }
+        if let Some(last) = groups.last_mut()
+            && same_frequency(modes, lambda_max, last.end - 1, i)
+        {
+            last.end = i + 1;
+            continue;
         }
         groups.push(i..i + 1);
     }

@@ -34,7 +34,9 @@ pub use damper::{
     DamperDesign, DamperRequest, RayleighOnDamper, Target, Tuning, add_damper, design_damper,
 };
 pub use effect::{Band, Comparison, Edge, Effect, mistune};
-pub use energy::{Energy, ModeEnergy, Sensitivity, SpringEnergy, Uncoupled, uncoupled};
+pub use energy::{
+    Energy, ModeEnergy, Sensitivity, SpringEnergy, Uncoupled, mode_energy, mode_springs, uncoupled,
+};
 pub use error::SolveError;
 pub use harmonic::{Harmonic, Method, Quantity, Response, Solution};
 pub use modes::{ModeDamping, Modes};

@@ -95,6 +95,18 @@ fn observe_size(
     }
 }
 
+/// Runs `f` in a task of its own, after the browser has handled what is waiting (input first).
+pub fn soon(f: impl FnOnce() + 'static) {
+    let Some(window) = web_sys::window() else {
+        return;
+    };
+    let f = wasm_bindgen::closure::Closure::once_into_js(f);
+    let _ = window.set_timeout_with_callback_and_timeout_and_arguments_0(
+        wasm_bindgen::JsCast::unchecked_ref(&f),
+        0,
+    );
+}
+
 /// Moves the keyboard focus to the first element matching `selector` once the page has
 /// rendered what was just dispatched (a part's first field, a panel's first control).
 pub fn focus_soon(selector: &'static str) {

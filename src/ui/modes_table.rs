@@ -31,11 +31,10 @@ pub fn ModesTable(props: &Props) -> Html {
         return html! { <div class="modes">{ for advice }{ for mounts }</div> };
     }
     let proportional = modes.proportional;
-    let energy = props.results.energy();
-    let raise = energy
-        .as_ref()
-        .filter(|_| state.view.mode < modes.len())
-        .and_then(|e| crate::draw::advice::raise_mode(&props.results.model, e, state.view.mode));
+    let raise = props
+        .results
+        .mode_energy(state.view.mode)
+        .and_then(|e| crate::draw::advice::raise(&props.results.model, &e, state.view.mode));
     let selected = (state.view.animation == Animation::Mode).then_some(state.view.mode);
     html! {
         <div class="modes">
@@ -55,6 +54,11 @@ pub fn ModesTable(props: &Props) -> Html {
     }
 }
 
+/// Rows built per task: a large model's table (the 500-body chain has 1500 modes) fills a
+/// chunk at a time, each in its own task, so that input is answered between them; a model of
+/// up to this many modes gets its whole table at once.
+const CHUNK: usize = 200;
+
 #[derive(Properties, PartialEq)]
 struct RowsProps {
     results: Results,
@@ -63,26 +67,83 @@ struct RowsProps {
     dispatch: UseReducerDispatcher<AppState>,
 }
 
-/// The table itself: one row per mode. Its own component, compared by the results' revision
-/// and the selected mode, so that a drag (a new document on every pointer move, results one
-/// frame later) rebuilds its rows once per analysis rather than on every change of the page.
+/// The table itself: one row per mode, in chunks of [`CHUNK`] rows, each its own component,
+/// so that a new selection rebuilds only the rows it changes. Compared by the results'
+/// revision and the selected mode, so that a drag (a new document on every pointer move,
+/// results one frame later) rebuilds its rows once per analysis rather than on every change
+/// of the page. `aria-busy` is true until every row and each mode's exact damping are there.
 #[component]
 fn ModeRows(props: &RowsProps) -> Html {
+    let revision = props.results.key.revision;
+    let total = props
+        .results
+        .analysis
+        .as_ref()
+        .as_ref()
+        .map_or(0, |a| a.modes.len());
+    // How many rows are built, and for which analysis: a new one starts again from one chunk.
+    let built = use_state(|| (revision, CHUNK));
+    let count = if built.0 == revision { built.1 } else { CHUNK }.min(total);
+    {
+        let built = built.clone();
+        use_effect_with(
+            (revision, count, total),
+            move |&(revision, count, total)| {
+                if count < total {
+                    super::soon(move || built.set((revision, count + CHUNK)));
+                }
+            },
+        );
+    }
+    let refined = props.results.key.refined;
+    let chunks = (0..count).step_by(CHUNK).map(|start| {
+        let rows = start..(start + CHUNK).min(count);
+        let selected = props.selected.filter(|s| rows.contains(s));
+        html! {
+            <RowChunk key={start} results={props.results.clone()} {revision} {refined} {rows}
+                {selected} dispatch={props.dispatch.clone()} />
+        }
+    });
+    let busy = props.results.damping().is_none() || count < total;
+    html! {
+        <table class="modes-table" id="modes-table" role="table" aria-busy={busy.to_string()}>
+                <thead role="rowgroup">
+                    <tr role="row"><th scope="col" role="columnheader">{ "mode" }</th><th scope="col" class="num" role="columnheader">{ "f (Hz)" }</th><th scope="col" class="num" role="columnheader">{ "ζ" }</th><th scope="col" role="columnheader">{ "motion" }</th><th scope="col" role="columnheader" title="the spring holding the largest share of the mode's strain energy">{ "most strain in" }</th></tr>
+                </thead>
+                <tbody role="rowgroup">{ for chunks }</tbody>
+            </table>
+    }
+}
+
+#[derive(Properties)]
+struct ChunkProps {
+    results: Results,
+    /// What the rows show depends on: the analysis and whether its exact damping is in.
+    revision: u64,
+    refined: bool,
+    rows: std::ops::Range<usize>,
+    /// The animated mode, if it is one of these rows.
+    selected: Option<usize>,
+    dispatch: UseReducerDispatcher<AppState>,
+}
+
+impl PartialEq for ChunkProps {
+    fn eq(&self, other: &Self) -> bool {
+        (self.revision, self.refined, &self.rows, self.selected)
+            == (other.revision, other.refined, &other.rows, other.selected)
+    }
+}
+
+/// Rows `rows` of the table.
+#[component]
+fn RowChunk(props: &ChunkProps) -> Html {
     let Ok(analysis) = props.results.analysis.as_ref() else {
         return Html::default();
     };
     let modes = &analysis.modes;
     // Exact damping; with dashpots it arrives a moment after the frequencies.
     let damping = props.results.damping();
-    let energy = props.results.energy();
-    let model = &props.results.model;
-    let dominant = |i: usize| -> String {
-        energy
-            .as_ref()
-            .and_then(|e| crate::draw::glass::dominant(model, e, i))
-            .unwrap_or_else(|| "—".to_owned())
-    };
-    let rows = (0..modes.len()).map(|i| {
+    let rows = props.rows.clone().filter(|&i| i < modes.len()).map(|i| {
         let selected = props.selected == Some(i);
         let onclick = {
             let dispatch = props.dispatch.clone();
@@ -124,16 +185,9 @@ fn ModeRows(props: &RowsProps) -> Html {
                 <td class="num frequency" role="cell">{ frequency }</td>
                 <td class="num" role="cell">{ zeta }</td>
                 <td class="motion" role="cell">{ describe(&analysis.assembly, modes, i) }</td>
-                <td class="dominant" role="cell">{ dominant(i) }</td>
+                <td class="dominant" role="cell">{ props.results.dominant(i).unwrap_or_else(|| "—".to_owned()) }</td>
             </tr>
         }
     });
-    html! {
-        <table class="modes-table" id="modes-table" role="table" aria-busy={damping.is_none().to_string()}>
-                <thead role="rowgroup">
-                    <tr role="row"><th scope="col" role="columnheader">{ "mode" }</th><th scope="col" class="num" role="columnheader">{ "f (Hz)" }</th><th scope="col" class="num" role="columnheader">{ "ζ" }</th><th scope="col" role="columnheader">{ "motion" }</th><th scope="col" role="columnheader" title="the spring holding the largest share of the mode's strain energy">{ "most strain in" }</th></tr>
-                </thead>
-                <tbody role="rowgroup">{ for rows }</tbody>
-            </table>
-    }
+    html! { <>{ for rows }</> }
 }

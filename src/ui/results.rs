@@ -12,8 +12,8 @@ use crate::draw::cursor::Extreme;
 use crate::draw::design::Plan;
 use crate::model::{Model, ModelFile, Probe};
 use crate::solver::{
-    Analysis, DampedPoles, Energy, Method, ModeDamping, Quantity, Response, Solution,
-    sweep_frequencies,
+    Analysis, DampedPoles, Energy, Method, ModeDamping, ModeEnergy, Quantity, Response, Solution,
+    mode_energy, mode_springs, sweep_frequencies,
 };
 
 /// The analysis of one revision of the document, for one response quantity.
@@ -41,6 +41,8 @@ pub struct Computed {
 #[derive(Default)]
 pub struct Derived {
     energy: OnceCell<Option<Rc<Energy>>>,
+    /// The energy of the last mode asked for on its own (the animated one), by index.
+    mode: std::cell::RefCell<Option<(usize, Option<Rc<ModeEnergy>>)>>,
 }
 
 /// Analyses the state's document: the modes (with each mode's damping estimated: exact damping
@@ -287,6 +289,38 @@ impl Results {
     pub fn poles(&self) -> Option<&DampedPoles> {
         let a = self.analysis.as_ref().as_ref().ok()?;
         a.poles.as_ref().or(self.exact_poles.as_deref())
+    }
+
+    /// Mode i's energy (its line weights, the advice on raising it): taken from the whole
+    /// model's [`Energy`] if a view has asked for that, else computed for this mode alone and
+    /// kept until another mode is asked for. `None` for a mode that does not exist or a model
+    /// that could not be analysed.
+    pub fn mode_energy(&self, i: usize) -> Option<Rc<ModeEnergy>> {
+        if let Some(Some(e)) = self.derived.energy.get() {
+            return e.modes.get(i).cloned().map(Rc::new);
+        }
+        let mut cached = self.derived.mode.borrow_mut();
+        if let Some((j, e)) = cached.as_ref()
+            && *j == i
+        {
+            return e.clone();
+        }
+        let a = self.analysis.as_ref().as_ref().ok()?;
+        let e = mode_energy(&self.model, &a.assembly, &a.modes, i).map(Rc::new);
+        *cached = Some((i, e.clone()));
+        e
+    }
+
+    /// The spring holding most of mode i's strain energy, as the frequency table names it
+    /// ([`crate::draw::glass::dominant`]); from this mode's springs alone unless the whole
+    /// model's energy is known.
+    pub fn dominant(&self, i: usize) -> Option<String> {
+        use crate::draw::glass::dominant_of;
+        if let Some(Some(e)) = self.derived.energy.get() {
+            return dominant_of(&self.model, e.modes.get(i)?.springs.as_ref()?);
+        }
+        let a = self.analysis.as_ref().as_ref().ok()?;
+        dominant_of(&self.model, &mode_springs(&a.assembly, &a.modes, i)?)
     }
 
     /// The energy per mode ([`Energy`]), computed on the first call for this analysis;

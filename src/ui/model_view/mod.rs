@@ -128,8 +128,8 @@ pub fn ModelView(props: &Props) -> Html {
             let dofs = DofMap::new(&s.model.bodies);
             p.motion = animated_motion(&s, &results, &dofs);
             p.amplitude = s.view.amplitude;
-            // The animated mode's strain energy per spring, as line weights (the energy is
-            // derived once per analysis, and only for a model whose springs it is of).
+            // The animated mode's strain energy per spring, as line weights (derived once per
+            // analysis and mode, and only for a model whose springs it is of).
             let analysed = results
                 .analysis
                 .as_ref()
@@ -137,8 +137,8 @@ pub fn ModelView(props: &Props) -> Html {
                 .is_ok_and(|a| a.assembly.dofs == dofs);
             p.weights = match s.view.animation {
                 Animation::Mode if analysed => results
-                    .energy()
-                    .and_then(|e| crate::draw::glass::spring_weights(&e, s.view.mode))
+                    .mode_energy(s.view.mode)
+                    .and_then(|e| crate::draw::glass::spring_weights(&e))
                     .filter(|w| w.len() == s.model.springs.len()),
                 _ => None,
             };
