@@ -11,6 +11,7 @@ BINARYEN_VERSION=132.0.0                           # npm wasm-opt; Debian's 108 
 PLAYWRIGHT_VERSION=1.66.0                          # playwright-core downloads no browser
 JSQR_VERSION=1.4.0                                 # reads the page's QR code back in the browser tests
 AXE_VERSION=4.14.1                                 # the accessibility audit in the browser tests
+TERSER_VERSION=5.51.4                              # minifies the wasm-bindgen glue (www/sw-manifest.mjs)
 NUMPY_VERSION=2.4.6                                # PyPI, in a venv: runs the exported NumPy script
 export PATH="$TOOLS/bin:$TOOLS/npm/node_modules/.bin:$HOME/.cargo/bin:$PATH"
 t() { local s=$SECONDS; "$@"; echo "[setup] $* : $((SECONDS - s))s" >&2; }
@@ -42,10 +43,12 @@ if [ "$(ver trunk --version)" != "trunk $TRUNK_VERSION" ]; then
 fi
 npm_ver() { node -p "require('$TOOLS/npm/node_modules/$1/package.json').version" 2>/dev/null || true; }
 if [ "$(npm_ver binaryen)" != "$BINARYEN_VERSION" ] || [ "$(npm_ver playwright-core)" != "$PLAYWRIGHT_VERSION" ] \
-   || [ "$(npm_ver jsqr)" != "$JSQR_VERSION" ] || [ "$(npm_ver axe-core)" != "$AXE_VERSION" ]; then
+   || [ "$(npm_ver jsqr)" != "$JSQR_VERSION" ] || [ "$(npm_ver axe-core)" != "$AXE_VERSION" ] \
+   || [ "$(npm_ver terser)" != "$TERSER_VERSION" ]; then
   mkdir -p "$TOOLS/npm"
   t npm install --prefix "$TOOLS/npm" --no-audit --no-fund --no-save \
-    "binaryen@$BINARYEN_VERSION" "playwright-core@$PLAYWRIGHT_VERSION" "jsqr@$JSQR_VERSION" "axe-core@$AXE_VERSION"
+    "binaryen@$BINARYEN_VERSION" "playwright-core@$PLAYWRIGHT_VERSION" "jsqr@$JSQR_VERSION" "axe-core@$AXE_VERSION" \
+    "terser@$TERSER_VERSION"
 fi
 # A Python with NumPy from PyPI, for the test that runs the exported NumPy script.
 py_ver() { "$TOOLS/python/bin/python" -c 'import numpy; print(numpy.__version__)' 2>/dev/null || true; }
