@@ -387,6 +387,16 @@ mod tests {
     use crate::draw::format::Emphasis;
     use crate::solver::{Analysis, uncoupled};
 
+    /// One body that nothing holds: three rigid-body modes, no spring.
+    fn free_body() -> crate::model::Model {
+        crate::model::Model::from_json(
+            r#"{"format": "damperlab-model", "version": 1,
+            "bodies": [{"id": "a", "mass": 1, "inertia": 0.1, "position": [0, 0]}]}"#,
+        )
+        .unwrap()
+        .1
+    }
+
     fn steps(slug: &str) -> (crate::model::Model, Analysis, MethodSteps) {
         let (_, model) = catalog::load(slug).unwrap();
         let a = Analysis::new(&model).unwrap();
@@ -547,12 +557,7 @@ mod tests {
             assert!((k.values.sum() - 100.0).abs() < 1e-9);
         }
         let (model, a, _) = steps("sdof");
-        let free = crate::model::Model::from_json(
-            r#"{"format": "damperlab-model", "version": 1,
-                "bodies": [{"id": "a", "mass": 1, "inertia": 0.1, "position": [0, 0]}]}"#,
-        )
-        .unwrap()
-        .1;
+        let free = free_body();
         let fa = Analysis::new(&free).unwrap();
         let fe = Energy::new(&free, &fa.assembly, &fa.modes);
         assert_eq!(strain_table(&fe, &[], 0), None);
@@ -586,12 +591,7 @@ mod tests {
         let w = spring_weights(&energy.modes[0]).unwrap();
         assert_eq!(w.len(), model.springs.len());
         assert!((w.iter().sum::<f64>() - 1.0).abs() < 1e-12);
-        let free = crate::model::Model::from_json(
-            r#"{"format": "damperlab-model", "version": 1,
-                "bodies": [{"id": "a", "mass": 1, "inertia": 0.1, "position": [0, 0]}]}"#,
-        )
-        .unwrap()
-        .1;
+        let free = free_body();
         let a = Analysis::new(&free).unwrap();
         let energy = Energy::new(&free, &a.assembly, &a.modes);
         assert!(a.modes.rigid[0]);
