@@ -110,10 +110,7 @@ pub fn soon(f: impl FnOnce() + 'static) {
 /// Moves the keyboard focus to the first element matching `selector` once the page has
 /// rendered what was just dispatched (a part's first field, a panel's first control).
 pub fn focus_soon(selector: &'static str) {
-    let Some(window) = web_sys::window() else {
-        return;
-    };
-    let focus = wasm_bindgen::closure::Closure::once_into_js(move || {
+    soon(move || {
         if let Some(el) = web_sys::window()
             .and_then(|w| w.document())
             .and_then(|d| d.query_selector(selector).ok().flatten())
@@ -122,10 +119,6 @@ pub fn focus_soon(selector: &'static str) {
             let _ = el.focus();
         }
     });
-    let _ = window.set_timeout_with_callback_and_timeout_and_arguments_0(
-        wasm_bindgen::JsCast::unchecked_ref(&focus),
-        0,
-    );
 }
 
 thread_local! {

@@ -95,12 +95,11 @@ fn ModeRows(props: &RowsProps) -> Html {
             },
         );
     }
-    let refined = props.results.key.refined;
     let chunks = (0..count).step_by(CHUNK).map(|start| {
         let rows = start..(start + CHUNK).min(count);
         let selected = props.selected.filter(|s| rows.contains(s));
         html! {
-            <RowChunk key={start} results={props.results.clone()} {revision} {refined} {rows}
+            <RowChunk key={start} results={props.results.clone()} {rows}
                 {selected} dispatch={props.dispatch.clone()} />
         }
     });
@@ -117,10 +116,9 @@ fn ModeRows(props: &RowsProps) -> Html {
 
 #[derive(Properties)]
 struct ChunkProps {
+    /// Compared by what the rows show: the analysis (its revision) and whether its exact
+    /// damping is in.
     results: Results,
-    /// What the rows show depends on: the analysis and whether its exact damping is in.
-    revision: u64,
-    refined: bool,
     rows: std::ops::Range<usize>,
     /// The animated mode, if it is one of these rows.
     selected: Option<usize>,
@@ -129,8 +127,8 @@ struct ChunkProps {
 
 impl PartialEq for ChunkProps {
     fn eq(&self, other: &Self) -> bool {
-        (self.revision, self.refined, &self.rows, self.selected)
-            == (other.revision, other.refined, &other.rows, other.selected)
+        let shown = |p: &Self| (p.results.key.revision, p.results.key.refined);
+        (shown(self), &self.rows, self.selected) == (shown(other), &other.rows, other.selected)
     }
 }
 
