@@ -33,6 +33,12 @@ if [ ${#missing[@]} -gt 0 ]; then
   t $SUDO env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends "${missing[@]}"
 fi
 rustup target list --installed | grep -qx wasm32-unknown-unknown || t rustup target add wasm32-unknown-unknown
+# The standard library's source: the released page compiles its own std, small and without
+# panic messages (scripts/trunk.sh). Its crates are fetched here so that builds run offline.
+rustup component list --installed | grep -qx rust-src || t rustup component add rust-src
+std_manifest="$(rustc --print sysroot)/lib/rustlib/src/rust/library/Cargo.toml"
+RUSTC_BOOTSTRAP=1 cargo fetch --locked --offline --manifest-path "$std_manifest" >/dev/null 2>&1 \
+  || t env RUSTC_BOOTSTRAP=1 cargo fetch --locked --manifest-path "$std_manifest"
 if [ "$(ver wasm-bindgen --version)" != "wasm-bindgen $WB_VERSION" ]; then
   # no --locked: the registry snapshot lacks some of the CLI's locked dependencies
   t cargo install wasm-bindgen-cli --version "$WB_VERSION" --root "$TOOLS"

@@ -14,5 +14,18 @@ done
 # WebAssembly SIMD (every browser since 2023: Chrome 91, Firefox 89, Safari 16.4): the page
 # moves its 16-byte values (complex numbers) in one instruction, 3.5 KB brotli less page.
 flags+=("-Ctarget-feature=+simd128")
+# The released page (--release) compiles its own standard library (cargo's build-std, with the
+# rust-src that .ci/setup.sh installs), for size: optimised like the page, with std's
+# size-optimised algorithms, and with panics that stop at once instead of formatting a message
+# and its source location. 33 KB brotli less page. Panics are defects, never input's fault
+# (every input error is a message), so the page loses nothing it shows; a debug build
+# (`trunk serve`) keeps panic messages in the console for the developer. build-std is stable
+# cargo's unstable feature: RUSTC_BOOTSTRAP lets this stable toolchain use it, for this build only.
+if [[ " $* " == *" --release "* ]]; then
+  export RUSTC_BOOTSTRAP=1
+  export CARGO_UNSTABLE_BUILD_STD=std,panic_abort
+  export CARGO_UNSTABLE_BUILD_STD_FEATURES=optimize_for_size
+  flags+=("-Zunstable-options" "-Cpanic=immediate-abort")
+fi
 export CARGO_TARGET_WASM32_UNKNOWN_UNKNOWN_RUSTFLAGS="${flags[*]:-} ${CARGO_TARGET_WASM32_UNKNOWN_UNKNOWN_RUSTFLAGS:-}"
 exec trunk "$@"
