@@ -18,9 +18,10 @@ flags+=("-Ctarget-feature=+simd128")
 # rust-src that .ci/setup.sh installs), for size: optimised like the page, with std's
 # size-optimised algorithms, and with panics that stop at once instead of formatting a message
 # and its source location. 33 KB brotli less page. Panics are defects, never input's fault
-# (every input error is a message), so the page loses nothing it shows; a debug build
-# (`trunk serve`) keeps panic messages in the console for the developer. build-std is stable
-# cargo's unstable feature: RUSTC_BOOTSTRAP lets this stable toolchain use it, for this build only.
+# (every input error is a message), and the page installs no panic hook, so a panic's message
+# was never shown or logged: either way the WebAssembly traps, and the console shows the trap.
+# build-std is stable cargo's unstable feature: RUSTC_BOOTSTRAP lets this stable toolchain use
+# it, for this build only; a debug build (`trunk serve`) uses the shipped standard library.
 if [[ " $* " == *" --release "* ]]; then
   export RUSTC_BOOTSTRAP=1
   export CARGO_UNSTABLE_BUILD_STD=std,panic_abort
