@@ -18,8 +18,9 @@ flags+=("-Ctarget-feature=+simd128")
 # rust-src that .ci/setup.sh installs), for size: optimised like the page, with std's
 # size-optimised algorithms, and with panics that stop at once instead of formatting a message
 # and its source location. 33 KB brotli less page. Panics are defects, never input's fault
-# (every input error is a message), and the page installs no panic hook, so a panic's message
-# was never shown or logged: either way the WebAssembly traps, and the console shows the trap.
+# (every input error is a message), and a student never saw a panic's message: Yew's hook
+# wrote it to the console, where a released page now shows only the trap ("unreachable"); a
+# developer who needs the message runs the debug build, which keeps it.
 # build-std is stable cargo's unstable feature: RUSTC_BOOTSTRAP lets this stable toolchain use
 # it, for this build only; a debug build (`trunk serve`) uses the shipped standard library.
 if [[ " $* " == *" --release "* ]]; then
