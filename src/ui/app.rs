@@ -501,14 +501,8 @@ pub fn App() -> Html {
 
     let notice = state.notice.clone().map(|n| notice_view(&n, &state));
     let confirm = state.pending_delete.clone().map(|p| {
-        let yes = {
-            let state = state.clone();
-            Callback::from(move |_| state.dispatch(Action::ConfirmDelete))
-        };
-        let no = {
-            let state = state.clone();
-            Callback::from(move |_| state.dispatch(Action::CancelDelete))
-        };
+        let yes = super::send(&state, Action::ConfirmDelete);
+        let no = super::send(&state, Action::CancelDelete);
         html! {
             <div class="confirm" role="alertdialog" id="confirm-delete" aria-labelledby="confirm-delete-text">
                 <span id="confirm-delete-text">{ p.question }</span>
@@ -595,14 +589,10 @@ pub fn App() -> Html {
 
 /// A notice with what it offers: open a built-in model, start a new one, undo, download.
 fn notice_view(n: &Notice, state: &StateHandle) -> Html {
-    let dismiss = {
-        let state = state.clone();
-        Callback::from(move |_| state.dispatch(Action::DismissNotice))
-    };
+    let dismiss = super::send(state, Action::DismissNotice);
     let offers = n.offers.iter().map(|offer| {
         let (label, id, action): (String, &str, Callback<MouseEvent>) = match offer.clone() {
             Offer::OpenBuiltin(slug) => {
-                let state = state.clone();
                 let name = crate::catalog::get(&slug)
                     .and_then(|e| crate::model::ModelFile::from_json(e.json).ok())
                     .and_then(|f| f.name)
@@ -610,25 +600,19 @@ fn notice_view(n: &Notice, state: &StateHandle) -> Html {
                 (
                     format!("Open the built-in “{name}”"),
                     "notice-open-builtin",
-                    Callback::from(move |_| state.dispatch(Action::OpenBuiltin(slug.clone()))),
+                    super::send(state, Action::OpenBuiltin(slug)),
                 )
             }
-            Offer::NewModel => {
-                let state = state.clone();
-                (
-                    "Start a new model".to_owned(),
-                    "notice-new-model",
-                    Callback::from(move |_| state.dispatch(Action::NewModel)),
-                )
-            }
-            Offer::Undo => {
-                let state = state.clone();
-                (
-                    "Undo".to_owned(),
-                    "notice-undo",
-                    Callback::from(move |_| state.dispatch(Action::Undo)),
-                )
-            }
+            Offer::NewModel => (
+                "Start a new model".to_owned(),
+                "notice-new-model",
+                super::send(state, Action::NewModel),
+            ),
+            Offer::Undo => (
+                "Undo".to_owned(),
+                "notice-undo",
+                super::send(state, Action::Undo),
+            ),
             Offer::BackToOwn => {
                 let state = state.clone();
                 (
@@ -655,14 +639,11 @@ fn notice_view(n: &Notice, state: &StateHandle) -> Html {
                     }),
                 )
             }
-            Offer::AdoptShared => {
-                let state = state.clone();
-                (
-                    "Make it my model".to_owned(),
-                    "notice-adopt",
-                    Callback::from(move |_| state.dispatch(Action::AdoptShared)),
-                )
-            }
+            Offer::AdoptShared => (
+                "Make it my model".to_owned(),
+                "notice-adopt",
+                super::send(state, Action::AdoptShared),
+            ),
             Offer::Download { name, text } => (
                 format!("Download it ({name})"),
                 "notice-download",

@@ -414,15 +414,9 @@ pub fn ChartView(props: &Props) -> Html {
     let legend = r.probes.iter().enumerate().map(|(k, probe)| {
         let shown = !view.hidden.contains(&k);
         let name = output_name(&r.model, probe);
-        let toggle = {
-            let state = state.clone();
-            Callback::from(move |_| state.dispatch(Action::ToggleOutput(k)))
-        };
+        let toggle = super::send(&state, Action::ToggleOutput(k));
         let removable = k < r.model.outputs.len() && r.model.outputs.len() > 1;
-        let remove = {
-            let state = state.clone();
-            Callback::from(move |_| state.dispatch(Action::RequestDelete(Target::Output(k))))
-        };
+        let remove = super::send(&state, Action::RequestDelete(Target::Output(k)));
         html! {
             <li class={classes!((!shown).then_some("hidden-output"))}>
                 <label>

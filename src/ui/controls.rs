@@ -30,15 +30,8 @@ pub fn AnimationControls(props: &Props) -> Html {
         }
         _ => "no mode".to_owned(),
     };
-    let set = |a: Animation| {
-        let state = state.clone();
-        Callback::from(move |_| state.dispatch(Action::SetAnimation(a)))
-    };
-    let toggle = {
-        let state = state.clone();
-        let playing = view.playing;
-        Callback::from(move |_| state.dispatch(Action::SetPlaying(!playing)))
-    };
+    let set = |a: Animation| super::send(&state, Action::SetAnimation(a));
+    let toggle = super::send(&state, Action::SetPlaying(!view.playing));
     let amplitude = {
         let state = state.clone();
         Callback::from(move |e: InputEvent| {

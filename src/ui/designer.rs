@@ -116,10 +116,7 @@ pub fn DesignerPanel(props: &Props) -> Html {
             }
         })
     };
-    let pick = {
-        let state = state.clone();
-        Callback::from(move |_| state.dispatch(Action::SetTool(Tool::DamperPoint)))
-    };
+    let pick = super::send(&state, Action::SetTool(Tool::DamperPoint));
     let close = {
         let set = set.clone();
         let d = d.clone();
@@ -150,10 +147,7 @@ pub fn DesignerPanel(props: &Props) -> Html {
             ))
         })
     };
-    let clear = {
-        let state = state.clone();
-        Callback::from(move |_| state.dispatch(Action::ClearBaseline))
-    };
+    let clear = super::send(&state, Action::ClearBaseline);
 
     let modes = r.analysis.as_ref().as_ref().ok().map(|a| &a.modes);
     let mode_options = modes

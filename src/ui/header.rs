@@ -196,15 +196,8 @@ pub fn Header() -> Html {
         Source::New => "made here".to_owned(),
         Source::Link => "from a shared link".to_owned(),
     };
-    let large_text = {
-        let state = state.clone();
-        let on = state.large_text;
-        Callback::from(move |_| state.dispatch(Action::SetLargeText(!on)))
-    };
-    let new_model = {
-        let state = state.clone();
-        Callback::from(move |_| state.dispatch(Action::NewModel))
-    };
+    let large_text = super::send(&state, Action::SetLargeText(!state.large_text));
+    let new_model = super::send(&state, Action::NewModel);
 
     html! {
         <>

@@ -151,14 +151,8 @@ pub fn Inspector(props: &Props) -> Html {
     let Some(name) = title(&state.file, target) else {
         return html! {};
     };
-    let close = {
-        let state = state.clone();
-        Callback::from(move |_| state.dispatch(Action::Select(None)))
-    };
-    let delete = {
-        let state = state.clone();
-        Callback::from(move |_| state.dispatch(Action::RequestDelete(target)))
-    };
+    let close = super::send(&state, Action::Select(None));
+    let delete = super::send(&state, Action::RequestDelete(target));
     let extra = match target {
         Target::Body(j) => html! { <PlateCalculator body={j} /> },
         Target::Spring(i)

@@ -60,6 +60,14 @@ impl Reducible for AppState {
 /// The state handle shared by context.
 pub type StateHandle = UseReducerHandle<AppState>;
 
+/// A callback that sends `action` to the document, whatever the event (a button's click, a
+/// checkbox's change). One closure type serves every such button, so the page carries its
+/// code once rather than once per button.
+pub fn send<E: 'static>(state: &StateHandle, action: Action) -> Callback<E> {
+    let state = state.clone();
+    Callback::from(move |_| state.dispatch(action.clone()))
+}
+
 /// Calls `on_size(width, height, device pixel ratio)` (CSS px) now and whenever `element`'s box
 /// changes size; the returned teardown stops watching. For effects that size a canvas.
 fn observe_size(

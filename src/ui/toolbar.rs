@@ -55,10 +55,7 @@ pub fn Toolbar() -> Html {
     let locked = state.present;
     let tools = Tool::ALL.iter().map(|&tool| {
         let pressed = state.tool == tool;
-        let onclick = {
-            let state = state.clone();
-            Callback::from(move |_| state.dispatch(Action::SetTool(tool)))
-        };
+        let onclick = super::send(&state, Action::SetTool(tool));
         let key = tool.key().to_ascii_uppercase();
         html! {
             <button type="button" class={classes!("tool", pressed.then_some("active"))} data-tool={tool.name()}
@@ -69,18 +66,9 @@ pub fn Toolbar() -> Html {
             </button>
         }
     });
-    let undo = {
-        let state = state.clone();
-        Callback::from(move |_| state.dispatch(Action::Undo))
-    };
-    let redo = {
-        let state = state.clone();
-        Callback::from(move |_| state.dispatch(Action::Redo))
-    };
-    let present = {
-        let state = state.clone();
-        Callback::from(move |_| state.dispatch(Action::SetPresent(!locked)))
-    };
+    let undo = super::send(&state, Action::Undo);
+    let redo = super::send(&state, Action::Redo);
+    let present = super::send(&state, Action::SetPresent(!locked));
     html! {
         <div class="toolbar-wrap">
             <div class="toolbar" role="toolbar" aria-label="Editing tools">
