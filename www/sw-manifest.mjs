@@ -1,11 +1,13 @@
-// Trunk post-build hook: in a release, minifies the wasm-bindgen glue (which Trunk's own
-// minification leaves as it is) and updates its integrity hash in index.html; then writes the
+// Trunk post-build hook: in a release, shortens the names the module imports from its glue
+// (short-imports.mjs) and minifies the wasm-bindgen glue (which Trunk's own minification leaves
+// as it is), and updates both integrity hashes in index.html; then writes the
 // release's file list and version into the built sw.js. The version is a hash of every built
 // file, so any change to the page makes a new worker.
 import { createHash } from "node:crypto";
 import { createRequire } from "node:module";
 import { readdirSync, readFileSync, statSync, writeFileSync } from "node:fs";
 import { join, relative, sep } from "node:path";
+import { renameKeys, shortenImports } from "./short-imports.mjs";
 
 const staging = process.env.TRUNK_STAGING_DIR;
 if (!staging) {
@@ -28,24 +30,45 @@ function terser() {
 const sri = (bytes) => "sha384-" + createHash("sha384").update(bytes).digest("base64");
 
 if (release) {
-  const glue = readdirSync(staging).filter((n) => /^app-[0-9a-f]+\.js$/.test(n));
-  const minifier = terser();
-  if (glue.length !== 1 || !minifier) {
-    console.error(`sw-manifest: glue not minified (${glue.length} glue files; terser ${minifier ? "found" : "not installed: run .ci/setup.sh"})`);
-  } else {
-    const path = join(staging, glue[0]);
-    const source = readFileSync(path);
-    const { code } = await minifier.minify(source.toString("utf8"), { module: true, compress: true, mangle: true });
-    const indexPath = join(staging, "index.html");
-    const index = readFileSync(indexPath, "utf8");
-    if (!index.includes(sri(source))) {
-      console.error("sw-manifest: index.html does not carry the glue's integrity hash; glue left as it is");
-    } else {
-      writeFileSync(path, code);
-      writeFileSync(indexPath, index.replace(sri(source), sri(Buffer.from(code))));
-      console.log(`sw-manifest: ${glue[0]} minified, ${source.length} → ${code.length} bytes`);
-    }
+  const only = (pattern) => readdirSync(staging).filter((n) => pattern.test(n));
+  const [glue, wasm] = [only(/^app-[0-9a-f]+\.js$/), only(/^app-[0-9a-f]+_bg\.wasm$/)];
+  if (glue.length !== 1 || wasm.length !== 1) {
+    console.error(`sw-manifest: expected one glue and one module, found ${glue.length} and ${wasm.length}`);
+    process.exit(1);
   }
+  const indexPath = join(staging, "index.html");
+  let index = readFileSync(indexPath, "utf8");
+  // Writes a rewritten file and puts its integrity hash where the old one was.
+  const rewrite = (name, before, after) => {
+    if (!index.includes(sri(before))) {
+      console.error(`sw-manifest: index.html does not carry the integrity hash of ${name}`);
+      process.exit(1);
+    }
+    writeFileSync(join(staging, name), after);
+    index = index.replace(sri(before), sri(after));
+  };
+  const module = readFileSync(join(staging, wasm[0]));
+  const source = readFileSync(join(staging, glue[0]));
+  let short, code;
+  try {
+    const shortened = shortenImports(module);
+    short = shortened.wasm;
+    code = renameKeys(source.toString("utf8"), shortened.names);
+  } catch (e) {
+    console.error(`sw-manifest: ${e.message}`);
+    process.exit(1);
+  }
+  const minifier = terser();
+  if (minifier) {
+    code = (await minifier.minify(code, { module: true, compress: true, mangle: true })).code;
+  } else {
+    console.error("sw-manifest: glue not minified (terser not installed: run .ci/setup.sh)");
+  }
+  rewrite(wasm[0], module, short);
+  rewrite(glue[0], source, Buffer.from(code));
+  writeFileSync(indexPath, index);
+  console.log(`sw-manifest: imports shortened, ${wasm[0]} ${module.length} → ${short.length} bytes; ` +
+    `${glue[0]} minified, ${source.length} → ${code.length} bytes`);
 }
 
 function walk(dir) {
