@@ -350,7 +350,7 @@ pub fn sizing_table(estimates: &[Uncoupled], modes: &Modes) -> Table {
 }
 
 /// The spring holding the largest share of mode i's strain energy, for the frequency table:
-/// `"left 62 %"`, or `"left, right 50 % each"` when springs share it equally (a symmetric
+/// `"left 62 %"`, or `"left, right 50 % each"` (a no-break space before `%`) when springs share it equally (a symmetric
 /// machine's mounts, to rounding); `None` for a rigid-body mode.
 pub fn dominant(model: &Model, energy: &Energy, i: usize) -> Option<String> {
     dominant_of(model, energy.modes.get(i)?.springs.as_ref()?)
@@ -366,8 +366,9 @@ pub fn dominant_of(model: &Model, shares: &[SpringEnergy]) -> Option<String> {
         .map(|(_, l)| l.id.as_str())
         .collect();
     let each = if tied.len() > 1 { " each" } else { "" };
+    // A no-break space before "%": a narrow column wraps before "each", never before "%".
     Some(format!(
-        "{} {} %{each}",
+        "{} {}\u{a0}%{each}",
         tied.join(", "),
         sig(top * 100.0, 2)
     ))
@@ -572,7 +573,10 @@ mod tests {
     fn the_dominant_spring_is_named_with_its_ties() {
         let (model, a, _) = steps("paper-block");
         let e = Energy::new(&model, &a.assembly, &a.modes);
-        assert_eq!(dominant(&model, &e, 0).unwrap(), "left, right 50 % each");
+        assert_eq!(
+            dominant(&model, &e, 0).unwrap(),
+            "left, right 50\u{a0}% each"
+        );
         let (model, a, _) = steps("two-dof-absorber");
         let e = Energy::new(&model, &a.assembly, &a.modes);
         let text = dominant(&model, &e, 0).unwrap();
