@@ -114,9 +114,9 @@ export function shortenImports(wasm) {
 export function renameKeys(glue, names) {
   let renamed = glue;
   for (const [from, to] of names) {
-    const key = new RegExp(`\\b${from.replace(/\$/g, "\\$")}\\b`, "g");
-    const found = renamed.match(key) || [];
-    const asKey = new RegExp(`\\b${from.replace(/\$/g, "\\$")}\\s*:`);
+    const escaped = from.replace(/\$/g, "\\$");
+    const found = renamed.match(new RegExp(`\\b${escaped}\\b`, "g")) || [];
+    const asKey = new RegExp(`\\b${escaped}\\s*:`);
     if (found.length !== 1 || !asKey.test(renamed)) {
       throw new Error(`short-imports: the glue holds ${from} ${found.length} times, not once as a key`);
     }

@@ -38,17 +38,20 @@ if (release) {
   }
   const indexPath = join(staging, "index.html");
   let index = readFileSync(indexPath, "utf8");
-  // Writes a rewritten file and puts its integrity hash where the old one was.
-  const rewrite = (name, before, after) => {
-    if (!index.includes(sri(before))) {
+  const module = readFileSync(join(staging, wasm[0]));
+  const source = readFileSync(join(staging, glue[0]));
+  // Both files are rewritten or neither: index.html must carry both integrity hashes.
+  for (const [name, bytes] of [[wasm[0], module], [glue[0], source]]) {
+    if (!index.includes(sri(bytes))) {
       console.error(`sw-manifest: index.html does not carry the integrity hash of ${name}`);
       process.exit(1);
     }
+  }
+  // Writes a rewritten file and puts its integrity hash where the old one was.
+  const rewrite = (name, before, after) => {
     writeFileSync(join(staging, name), after);
     index = index.replace(sri(before), sri(after));
   };
-  const module = readFileSync(join(staging, wasm[0]));
-  const source = readFileSync(join(staging, glue[0]));
   let short, code;
   try {
     const shortened = shortenImports(module);
@@ -68,7 +71,7 @@ if (release) {
   rewrite(glue[0], source, Buffer.from(code));
   writeFileSync(indexPath, index);
   console.log(`sw-manifest: imports shortened, ${wasm[0]} ${module.length} → ${short.length} bytes; ` +
-    `${glue[0]} minified, ${source.length} → ${code.length} bytes`);
+    `${glue[0]} ${minifier ? "minified" : "renamed"}, ${source.length} → ${code.length} bytes`);
 }
 
 function walk(dir) {

@@ -350,8 +350,9 @@ pub fn sizing_table(estimates: &[Uncoupled], modes: &Modes) -> Table {
 }
 
 /// The spring holding the largest share of mode i's strain energy, for the frequency table:
-/// `"left 62 %"`, or `"left, right 50 % each"` (a no-break space before `%`) when springs share it equally (a symmetric
-/// machine's mounts, to rounding); `None` for a rigid-body mode.
+/// `"left 62 %"`, or `"left, right 50 % each"` when springs share it equally (a symmetric
+/// machine's mounts, to rounding), with a no-break space before `%`; `None` for a rigid-body
+/// mode.
 pub fn dominant(model: &Model, energy: &Energy, i: usize) -> Option<String> {
     dominant_of(model, energy.modes.get(i)?.springs.as_ref()?)
 }
