@@ -6,11 +6,18 @@
 //
 // Only the import section is rewritten: every other byte of the module is copied as it is
 // (binaryen, which could rename them, re-encodes the whole module and adds 1 KB brotli).
+// The same goes for the module's exports of wasm-bindgen's closure shims
+// (`wasm_bindgen_<hash>___convert__closures_____invoke___…`, each over a hundred characters
+// with the crate's hash), which the glue calls as `wasm.<name>`: they become `_a`, `_b`, …
+// Every other export (`main`, `analyse_model`, which the analysis worker calls) keeps its name.
 // A name the glue does not hold exactly once as an object key is an error, never a guess;
 // and a module whose imports and glue disagree cannot be instantiated at all, so the browser
 // tests would fail on the first load rather than on some later call.
 
 const IMPORT_SECTION = 2;
+const EXPORT_SECTION = 7;
+/// wasm-bindgen's closure shims, the exports renamed.
+const CLOSURE_SHIM = /^wasm_bindgen_[0-9a-f]+___convert__closures_/;
 
 function readU32(bytes, at) {
   let value = 0, shift = 0, byte;
@@ -63,18 +70,42 @@ function skipDescription(body, at, kind) {
   }
 }
 
-/// Renames the module's function imports: returns the new module and the map old → new name.
+/// Renames the module's function imports and its closure-shim exports: returns the new module
+/// and the maps old → new name of each.
 export function shortenImports(wasm) {
   const bytes = new Uint8Array(wasm);
   const out = [bytes.subarray(0, 8)];
-  const names = new Map();
+  const names = new Map(), exports = new Map();
   const decoder = new TextDecoder(), encoder = new TextEncoder();
   let at = 8;
   while (at < bytes.length) {
     const id = bytes[at];
     const [size, start] = readU32(bytes, at + 1);
     const end = start + size;
-    if (id !== IMPORT_SECTION) {
+    if (id === EXPORT_SECTION) {
+      const body = bytes.subarray(start, end);
+      let [count, p] = readU32(body, 0);
+      const section = [u32(count)];
+      for (let k = 0; k < count; k++) {
+        let len;
+        [len, p] = readU32(body, p);
+        const field = decoder.decode(body.subarray(p, p + len));
+        p += len;
+        const after = readU32(body, p + 1)[1];   // kind byte, then the item's index
+        let name = field;
+        if (body[p] === 0 && CLOSURE_SHIM.test(field)) {
+          name = `_${shortName(exports.size)}`;
+          exports.set(field, name);
+        }
+        const encoded = encoder.encode(name);
+        section.push(u32(encoded.length), encoded, body.subarray(p, after));
+        p = after;
+      }
+      if (p !== body.length) throw new Error("short-imports: the export section has bytes after its exports");
+      const parts = section.map((s) => Uint8Array.from(s));
+      const length = parts.reduce((n, s) => n + s.length, 0);
+      out.push(Uint8Array.of(id, ...u32(length)), ...parts);
+    } else if (id !== IMPORT_SECTION) {
       out.push(bytes.subarray(at, end));
     } else {
       const body = bytes.subarray(start, end);
@@ -107,7 +138,7 @@ export function shortenImports(wasm) {
     }
     at = end;
   }
-  return { wasm: Buffer.concat(out), names };
+  return { wasm: Buffer.concat(out), names, exports };
 }
 
 /// The glue with each import object key renamed; throws when a name is not exactly one key.
@@ -121,6 +152,23 @@ export function renameKeys(glue, names) {
       throw new Error(`short-imports: the glue holds ${from} ${found.length} times, not once as a key`);
     }
     renamed = renamed.replace(asKey, `${to}:`);
+  }
+  return renamed;
+}
+
+/// The glue with each renamed export's calls (`wasm.<name>`) renamed; throws when there is
+/// none, or when the name is also written as a string (`wasm["<name>"]`), which would keep the
+/// old name. (The glue also names its own JS wrapper of each shim so; that is a local name,
+/// which terser shortens anyway, and is left as it is.)
+export function renameUses(glue, exports) {
+  let renamed = glue;
+  for (const [from, to] of exports) {
+    const asProperty = new RegExp(`\\.${from}\\b`, "g");
+    const calls = (renamed.match(asProperty) || []).length;
+    if (calls === 0 || new RegExp(`["'\`]${from}["'\`]`).test(renamed)) {
+      throw new Error(`short-imports: the glue calls ${from} ${calls} times as wasm.${from}, or also names it in a string`);
+    }
+    renamed = renamed.replace(asProperty, `.${to}`);
   }
   return renamed;
 }

@@ -1,13 +1,13 @@
-// Trunk post-build hook: in a release, shortens the names the module imports from its glue
-// (short-imports.mjs) and minifies the wasm-bindgen glue (which Trunk's own minification leaves
-// as it is), and updates both integrity hashes in index.html; then writes the
-// release's file list and version into the built sw.js. The version is a hash of every built
-// file, so any change to the page makes a new worker.
+// Trunk post-build hook: in a release, shortens the names the module imports from its glue and
+// of the closure shims it exports to it (short-imports.mjs), minifies the wasm-bindgen glue
+// (which Trunk's own minification leaves as it is), and updates both integrity hashes in
+// index.html; then writes the release's file list and version into the built sw.js. The
+// version is a hash of every built file, so any change to the page makes a new worker.
 import { createHash } from "node:crypto";
 import { createRequire } from "node:module";
 import { readdirSync, readFileSync, statSync, writeFileSync } from "node:fs";
 import { join, relative, sep } from "node:path";
-import { renameKeys, shortenImports } from "./short-imports.mjs";
+import { renameKeys, renameUses, shortenImports } from "./short-imports.mjs";
 
 const staging = process.env.TRUNK_STAGING_DIR;
 if (!staging) {
@@ -56,7 +56,7 @@ if (release) {
   try {
     const shortened = shortenImports(module);
     short = shortened.wasm;
-    code = renameKeys(source.toString("utf8"), shortened.names);
+    code = renameUses(renameKeys(source.toString("utf8"), shortened.names), shortened.exports);
   } catch (e) {
     console.error(`sw-manifest: ${e.message}`);
     process.exit(1);
