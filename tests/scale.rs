@@ -365,3 +365,86 @@ fn uncoupled_bodies_of_very_different_scales() {
         }
     }
 }
+
+/// A 1 kg frame on a soft mount (k from 0.01 to 100 N/m, damped by a dashpot to about 1 %)
+/// with a 1 g sensor bolted on by a joint of 1e10 or 1e12 N/m, itself undamped or damped by a
+/// 10 N·s/m dashpot, both moving in y only. The frame's response has a closed form that never
+/// adds the joint's stiffness to the mount's:
+/// `X₁ = F / (k + iωc − ω²m₁ − ω²m₂ k̃/(k̃ − ω²m₂))`, `k̃ = k_b + iωc_b`.
+/// In the assembled K the mount's k is below the joint's rounding (doubles near 1e12 are
+/// 1.2e-4 apart), so a solve of `K − ω²M + iωC` loses it; the modal route (and the whole
+/// modal system, where the Woodbury correction hands over at the mode's own frequency, and
+/// for two dashpots on two DOFs) keeps it, at the peak too.
+#[wasm_bindgen_test(unsupported = test)]
+fn a_soft_mount_beside_a_stiff_joint_keeps_its_response_at_the_peak() {
+    let (m1, m2) = (1.0, 1e-3);
+    let mut cases = 0;
+    for k in [0.01f64, 1.5, 100.0] {
+        for kb in [1e10, 1e12] {
+            for cb in [0.0, 10.0] {
+                let c = 0.02 * (k * (m1 + m2)).sqrt();
+                let bolt_dashpot = if cb > 0.0 {
+                    format!(
+                        r#", {{"id": "bolt-c", "kind": "bushing", "from": "frame", "to": "sensor", "at": [0, 0.01], "cy": {cb:e}}}"#
+                    )
+                } else {
+                    String::new()
+                };
+                let text = format!(
+                    r#"{{"format": "damperlab-model", "version": 1,
+                        "bodies": [{{"id": "frame", "mass": {m1:e}, "position": [0, 0], "guide": ["y"]}},
+                                   {{"id": "sensor", "mass": {m2:e}, "position": [0, 0.01], "guide": ["y"]}}],
+                        "springs": [{{"id": "mount", "kind": "coil", "from": "ground", "to": "frame", "from_at": [0, -0.1], "to_at": [0, 0], "k": {k:e}}},
+                                    {{"id": "bolt", "kind": "bushing", "from": "frame", "to": "sensor", "at": [0, 0.01], "ky": {kb:e}}}],
+                        "dampers": [{{"id": "mount-c", "kind": "coil", "from": "ground", "to": "frame", "from_at": [0, -0.1], "to_at": [0, 0], "c": {c:e}}}{bolt_dashpot}],
+                        "loads": [{{"id": "f", "kind": "force", "body": "frame", "fy": 1.0}}]}}"#
+                );
+                let m = model(&text);
+                let a = Analysis::for_response(&m).unwrap();
+                let w1 = a.modes.omega[0];
+                let frame_y = damperlab::model::Probe {
+                    body: 0,
+                    at: [0.0, 0.0],
+                    axis: damperlab::model::Axis::Y,
+                    label: String::new(),
+                };
+                let rows = a.assembly.probe_matrix(&m, &[frame_y]);
+                let hz: Vec<f64> = [1.0, 0.5, 0.999, 1.001, 2.0]
+                    .iter()
+                    .map(|s| s * w1 / TAU)
+                    .collect();
+                for method in [Method::Auto, Method::Modal] {
+                    let r = a.response_at(&m, Some(&rows), &hz, Quantity::Displacement, method);
+                    for (f, x) in hz.iter().zip(&r.values[0]) {
+                        let w = f * TAU;
+                        let kt = C64::new(kb, w * cb);
+                        let sensor = kt * (-w * w * m2) / (kt - w * w * m2);
+                        let exact = C64::new(1.0, 0.0) / (C64::new(k - w * w * m1, w * c) + sensor);
+                        let x = x.expect("damped: bounded");
+                        assert!(
+                            (x - exact).norm() <= 1e-9 * exact.norm(),
+                            "k {k}, joint {kb:e}, joint dashpot {cb}, {method:?} at {f} Hz: \
+                             {x} vs {exact}"
+                        );
+                    }
+                    // And the peak the sweep refines onto, and every other point it picks.
+                    let swept = a.sweep(&m, Some(&rows), Quantity::Displacement, method);
+                    for (f, x) in swept.frequencies_hz.iter().zip(&swept.values[0]) {
+                        let w = f * TAU;
+                        let kt = C64::new(kb, w * cb);
+                        let sensor = kt * (-w * w * m2) / (kt - w * w * m2);
+                        let exact = C64::new(1.0, 0.0) / (C64::new(k - w * w * m1, w * c) + sensor);
+                        let x = x.expect("damped: bounded");
+                        assert!(
+                            (x - exact).norm() <= 1e-9 * exact.norm(),
+                            "swept: k {k}, joint {kb:e}, joint dashpot {cb}, {method:?} at \
+                             {f} Hz: {x} vs {exact}"
+                        );
+                    }
+                    cases += 1;
+                }
+            }
+        }
+    }
+    assert_eq!(cases, 24);
+}

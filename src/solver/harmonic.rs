@@ -10,12 +10,19 @@
 //!   modal system `(D + i ω Vᵀ G_c V) q = Φᵀ F` is solved exactly by the Sherman–Morrison–
 //!   Woodbury identity: a small r × r solve per frequency (r = dashpot components) instead of
 //!   an n × n one. At a frequency where a dashpot-coupled mode has `z_i ≈ 0` the identity loses
-//!   precision, and that one frequency is solved directly.
-//! - **Direct**: an LU solve of the complex n × n system at every frequency, its rows and
-//!   columns scaled by `1/sqrt(|K_ii| + ω² m_i + ω |C_ii|)` so that DOFs of very different
-//!   stiffness and mass weigh alike; any C. It is the reference the tests hold the modal route
-//!   to, and the route for models with so many dashpots that the low-rank correction costs
-//!   more than it saves.
+//!   precision, and there — and at every frequency, for models with so many dashpots that the
+//!   low-rank correction costs more than it saves — the modal system is solved whole, by an LU
+//!   of `diag(z_i) + iω Vᵀ G_c V` ([`Harmonic::modal_dense`]). Both stay in modal coordinates,
+//!   so neither ever forms the assembled K, in which a 1e12 N/m joint's stiffness swamps a soft
+//!   mount's 0.01 N/m (the spacing of doubles near 1e12 is 1.2e-4): their accuracy is the
+//!   modes', which keep every ω_i to a relative accuracy however wide the spread.
+//! - **Direct**: an LU solve of the complex n × n system `K − ω²M + iωC` at every frequency,
+//!   its rows and columns scaled by `1/sqrt(|K_ii| + ω² m_i + ω |C_ii|)` so that DOFs of very
+//!   different stiffness and mass weigh alike; any C. On teaching models it is the reference
+//!   the tests hold the modal route to (and it resolves a response that falls by many decades
+//!   from the load, far above the resonances, where the modal sum cancels); but it works on
+//!   the assembled matrices, so beside a stiff joint it loses the soft springs and dashpots,
+//!   and it is never chosen by itself.
 //!
 //! Velocity is `iωX`, acceleration `−ω²X`; a point P of body j moves by `T_j(P) X_j`.
 //!
@@ -42,7 +49,7 @@ use crate::model::C64;
 /// thousand rounding errors of the subtraction `ω_i² − ω²`, so only a true coincidence counts;
 /// a frequency a millionth off gives a large, finite, honest value.
 const POLE_TOLERANCE: f64 = 1e-12;
-/// A dashpot-coupled mode this close to its pole is solved directly (Woodbury would divide by it).
+/// A dashpot-coupled mode this close to its pole is solved whole (Woodbury would divide by it).
 const WOODBURY_TOLERANCE: f64 = 1e-8;
 /// Relative size below which a modal force or a mode's share of an output is zero (symmetry).
 const NEGLIGIBLE: f64 = 1e-10;
@@ -98,7 +105,8 @@ impl Quantity {
 /// Which route solves the harmonic equations.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Method {
-    /// Modal when the dashpots are few (or none), else direct.
+    /// Modal superposition: with the Woodbury correction when the dashpots are few (or none),
+    /// else the whole modal system solved at each frequency.
     Auto,
     /// Modal superposition, with the exact low-rank correction for dashpots.
     Modal,
@@ -136,7 +144,7 @@ pub struct Solution {
     /// combinations of a repeated frequency's modes that no dashpot touches, when the modes
     /// themselves are damped one by one.
     pub resonant_shapes: Vec<DVector<f64>>,
-    /// The direct solve broke down (a zero pivot, or a non-finite result): nothing is bounded.
+    /// The solve broke down (a zero pivot, or a non-finite result): nothing is bounded.
     /// Not seen on valid models; kept as a guard.
     pub singular: bool,
 }
@@ -229,6 +237,12 @@ pub struct Harmonic<'a> {
     /// Modes that some dashpot deforms (a nonzero column of V).
     coupled: Vec<bool>,
     method: Method,
+    /// The modal route solves the whole modal system at every frequency instead of the
+    /// Woodbury correction (many dashpots, `3 r² > n²`).
+    dense: bool,
+    /// `Vᵀ G_c V`, the dashpots' modal damping, for [`Harmonic::modal_dense`] (made once, when
+    /// first needed).
+    dashpot_damping: std::cell::OnceCell<DMatrix<f64>>,
 }
 
 impl<'a> Harmonic<'a> {
@@ -240,15 +254,10 @@ impl<'a> Harmonic<'a> {
             .map(|w| asm.alpha + asm.beta * w * w)
             .collect();
         let DashpotModes { v, g, coupled } = DashpotModes::new(asm, modes);
+        // Woodbury costs about r² n per frequency, an LU of the modal system n³/3.
+        let dense = method != Method::Direct && 3 * g.len() * g.len() > n * n;
         let method = match method {
-            Method::Auto => {
-                // Woodbury costs about r² n per frequency, an LU n³/3.
-                if 3 * g.len() * g.len() <= n * n {
-                    Method::Modal
-                } else {
-                    Method::Direct
-                }
-            }
+            Method::Auto => Method::Modal,
             m => m,
         };
         Harmonic {
@@ -259,6 +268,8 @@ impl<'a> Harmonic<'a> {
             g,
             coupled,
             method,
+            dense,
+            dashpot_damping: std::cell::OnceCell::new(),
         }
     }
 
@@ -272,12 +283,15 @@ impl<'a> Harmonic<'a> {
         if self.method == Method::Direct {
             return self.direct(omega, f);
         }
+        if self.dense {
+            return self.modal_dense(omega, f);
+        }
         let p = self.modal_force(f);
         let size = self.modal_force_size(&f.map(|c| c.norm()));
         let mut q = vec![C64::new(0.0, 0.0); self.modes.len()];
         let mut resonant = Vec::new();
         if !self.modal_solve(omega, &p, &size, &mut q, &mut resonant) {
-            return self.direct(omega, f);
+            return self.modal_dense(omega, f);
         }
         let x = self.to_physical(&q);
         Solution {
@@ -334,7 +348,7 @@ impl<'a> Harmonic<'a> {
     /// listing undamped excited modes at their pole in `resonant` (their q and 1/z are left 0;
     /// `size` is `|Φ|ᵀ|F|`, see [`excites`]). Returns `false` when a dashpot-coupled mode sits
     /// on its pole at ω > 0, so that the Woodbury correction would divide by it and the
-    /// frequency must be solved directly (at ω = 0 the dashpots do nothing).
+    /// frequency must be solved whole (at ω = 0 the dashpots do nothing).
     fn decoupled(
         &self,
         omega: f64,
@@ -411,7 +425,7 @@ impl<'a> Harmonic<'a> {
     /// Solves the modal equations at ω for modal forces `p` into `q`: the decoupled part, then
     /// with dashpots the Woodbury correction
     /// `q = u − D⁻¹ Vᵀ (I + iωG V D⁻¹ Vᵀ)⁻¹ iωG V u`, `u = D⁻¹ p`.
-    /// Returns `false` when the frequency must be solved directly.
+    /// Returns `false` when the frequency must be solved whole ([`Harmonic::modal_dense`]).
     fn modal_solve(
         &self,
         omega: f64,
@@ -448,7 +462,8 @@ impl<'a> Harmonic<'a> {
     /// The undamped motions on their pole at ω, which make `Z(ω) = K − ω²M + iωC` singular:
     /// the modes with `|z_i| ≤ POLE_TOLERANCE · max(ω_i², ω²)` (Rayleigh damping only), and of
     /// those, at ω > 0, the combinations no dashpot deforms. Returns the mode indices when the
-    /// modes themselves qualify, else the combinations (M-orthonormal either way).
+    /// modes themselves qualify, else the combinations as coefficients over the modes
+    /// (orthonormal, so that their motions `Φ y` are M-orthonormal).
     fn null_motions(&self, omega: f64) -> (Vec<usize>, Vec<DVector<f64>>) {
         let w2 = omega * omega;
         let on_pole: Vec<usize> = (0..self.modes.len())
@@ -489,14 +504,105 @@ impl<'a> Harmonic<'a> {
         let mut shapes = Vec::new();
         for (k, &sigma) in svd.singular_values.iter().enumerate() {
             if sigma <= 1e-10 * (damped.len() as f64).sqrt() {
-                let mut y = DVector::zeros(self.asm.len());
+                let mut y = DVector::zeros(self.modes.len());
                 for (c, &i) in damped.iter().enumerate() {
-                    y += self.modes.shapes.column(i) * v_t[(k, c)];
+                    y[i] = v_t[(k, c)];
                 }
                 shapes.push(y);
             }
         }
         (free, shapes)
+    }
+
+    /// The whole modal system `(diag(z_i) + iω Vᵀ G_c V) q = Φᵀ F`, `X = Φ q`, by an LU with
+    /// partial pivoting, each row and column scaled by `1/sqrt(ω_i² + ω² + ω Ĉ_ii)`: where the
+    /// Woodbury identity would divide by a dashpot-coupled mode on its pole, and at every
+    /// frequency for models with many dashpots. The undamped motions on their pole (see
+    /// [`Harmonic::null_motions`]) are taken out as the direct route takes them: their load
+    /// removed, q kept orthogonal to them (`+ s y yᵀ`), and each one the load excites reported.
+    fn modal_dense(&self, omega: f64, f: &DVector<C64>) -> Solution {
+        let n = self.modes.len();
+        let w2 = omega * omega;
+        let (modes_on_pole, combinations) = self.null_motions(omega);
+        let mut p = self.modal_force(f);
+        let size = self.modal_force_size(&f.map(|c| c.norm()));
+        let mut resonant_modes = Vec::new();
+        let mut resonant_shapes = Vec::new();
+        for &i in &modes_on_pole {
+            if excites(p[i], size[i]) {
+                resonant_modes.push(i);
+            }
+            p[i] = C64::new(0.0, 0.0);
+        }
+        let f_abs = f.map(|c| c.norm());
+        for y in &combinations {
+            let motion = &self.modes.shapes * y;
+            // y is orthonormal over the modes, so yᵀ Φᵀ F is the motion's own force.
+            let py: C64 = y.iter().zip(&p).map(|(a, b)| b * *a).sum();
+            let size: f64 = motion
+                .iter()
+                .zip(f_abs.iter())
+                .map(|(a, b)| a.abs() * b)
+                .sum();
+            if excites(py, size) {
+                resonant_shapes.push(motion);
+            }
+            for (pi, yi) in p.iter_mut().zip(y.iter()) {
+                *pi -= py * *yi;
+            }
+        }
+        let null: Vec<DVector<f64>> = modes_on_pole
+            .iter()
+            .map(|&i| DVector::from_fn(n, |k, _| if k == i { 1.0 } else { 0.0 }))
+            .chain(combinations)
+            .collect();
+        let shift = if null.is_empty() {
+            0.0
+        } else {
+            let top = self.modes.omega.iter().fold(0.0f64, |a, w| a.max(w * w));
+            let s = w2.max(top);
+            if s > 0.0 { s } else { 1.0 }
+        };
+        let c_d = self.dashpot_damping.get_or_init(|| {
+            let gv = DMatrix::from_fn(self.g.len(), n, |a, i| self.g[a] * self.v[(a, i)]);
+            self.v.transpose() * gv
+        });
+        let scale: Vec<f64> = (0..n)
+            .map(|i| {
+                let wi2 = self.modes.omega[i] * self.modes.omega[i];
+                let d = wi2 + w2 + omega * (self.c_prop[i] + c_d[(i, i)]).abs() + shift;
+                if d > 0.0 { 1.0 / d.sqrt() } else { 1.0 }
+            })
+            .collect();
+        let z = DMatrix::from_fn(n, n, |i, j| {
+            let mut e = C64::new(
+                null.iter().map(|y| y[i] * y[j]).sum::<f64>() * shift,
+                omega * c_d[(i, j)],
+            );
+            if i == j {
+                let wi2 = self.modes.omega[i] * self.modes.omega[i];
+                e += C64::new(wi2 - w2, omega * self.c_prop[i]);
+            }
+            e * (scale[i] * scale[j])
+        });
+        let rhs = DVector::from_fn(n, |i, _| p[i] * scale[i]);
+        match z.lu().solve(&rhs) {
+            Some(y) if y.iter().all(|c| c.re.is_finite() && c.im.is_finite()) => {
+                let q: Vec<C64> = (0..n).map(|i| y[i] * scale[i]).collect();
+                Solution {
+                    x: self.to_physical(&q),
+                    resonant_modes,
+                    resonant_shapes,
+                    singular: false,
+                }
+            }
+            _ => Solution {
+                x: DVector::from_element(self.asm.len(), C64::new(0.0, 0.0)),
+                resonant_modes: Vec::new(),
+                resonant_shapes: Vec::new(),
+                singular: true,
+            },
+        }
     }
 
     /// Solve of `(K − ω²M + iωC) X = F` by a scaled LU, with the undamped motions on their
@@ -510,7 +616,7 @@ impl<'a> Harmonic<'a> {
         let null: Vec<DVector<f64>> = modes_on_pole
             .iter()
             .map(|&i| self.modes.shapes.column(i).clone_owned())
-            .chain(combinations.iter().cloned())
+            .chain(combinations.iter().map(|y| &self.modes.shapes * y))
             .collect();
         let mut resonant_modes = Vec::new();
         let mut resonant_shapes = Vec::new();
@@ -615,10 +721,10 @@ impl<'a> Harmonic<'a> {
             .collect();
         let factor = |col: usize| quantity.factor(omegas[col]);
 
-        if self.method == Method::Direct {
+        if self.method == Method::Direct || self.dense {
             let mut values = vec![vec![None; nf]; m];
             for (col, &omega) in omegas.iter().enumerate() {
-                let solution = self.direct(omega, &excitation.at(omega));
+                let solution = self.solve(omega, &excitation.at(omega));
                 for (o, row) in sparse_rows.iter().enumerate() {
                     values[o][col] = solution.output(row, self.modes).map(|y| y * factor(col));
                 }
@@ -627,7 +733,7 @@ impl<'a> Harmonic<'a> {
                 quantity,
                 frequencies_hz: frequencies_hz.to_vec(),
                 values,
-                method: Method::Direct,
+                method: self.method,
             };
         }
 
@@ -649,7 +755,8 @@ impl<'a> Harmonic<'a> {
         });
         let v_t = self.v.transpose();
         let mut values: Vec<Vec<Option<C64>>> = (0..m).map(|_| Vec::with_capacity(nf)).collect();
-        // Frequencies solved directly, and (frequency, mode) of the excited modes on their pole.
+        // Frequencies whose modal system is solved whole, and (frequency, mode) of the excited
+        // modes on their pole.
         let mut direct = vec![false; nf];
         let mut on_pole: Vec<(usize, usize)> = Vec::new();
         for start in (0..nf).step_by(block) {
@@ -690,7 +797,7 @@ impl<'a> Harmonic<'a> {
                     let z = C64::new(wi2 - w2, w * c);
                     let scale = wi2.max(w2);
                     let p = p0 + p2 * w2;
-                    // The Woodbury correction would divide by this mode's z: solve directly.
+                    // The Woodbury correction would divide by this mode's z: solve it whole.
                     if coupled && w != 0.0 && within(z, WOODBURY_TOLERANCE * scale) {
                         direct[col] = true;
                     }
@@ -739,7 +846,7 @@ impl<'a> Harmonic<'a> {
         }
         for col in (0..nf).filter(|&c| direct[c]) {
             let omega = omegas[col];
-            let solution = self.direct(omega, &excitation.at(omega));
+            let solution = self.modal_dense(omega, &excitation.at(omega));
             for (o, row) in sparse_rows.iter().enumerate() {
                 values[o][col] = solution.output(row, self.modes).map(|y| y * factor(col));
             }
@@ -757,7 +864,7 @@ impl<'a> Harmonic<'a> {
     /// modes only), `S_ab = Σ_i V_ai V_bi Z_i` (`products_t` holds `V_ai V_bi` for a ≤ b) and
     /// `T = V U` are matrix products over the block; only the r × r solves remain per
     /// frequency; then `Q = U − Z ∘ (Vᵀ Y)`. A frequency whose small system is singular is
-    /// marked in `direct`, to be solved directly.
+    /// marked in `direct`, to have its modal system solved whole.
     fn woodbury_block(
         &self,
         b: &mut Block,
@@ -789,7 +896,7 @@ impl<'a> Harmonic<'a> {
                     ys[a * 2 * block + block + k] = y.im;
                 }
             } else {
-                // A singular capacitance matrix: that frequency is solved directly.
+                // A singular capacitance matrix: that frequency is solved whole.
                 direct[col] = true;
             }
         }
@@ -1074,13 +1181,15 @@ fn solve_small(m: &mut [C64], b: &mut [C64], row_size: &[f64], r: usize) -> bool
 mod tests {
     use super::*;
 
-    /// A singular Woodbury (capacitance) system sends the frequency to the direct solve, in the
-    /// single-frequency route and in the sweep. It cannot happen with dashpots ≥ 0 (the
+    /// A singular Woodbury (capacitance) system sends the frequency to the whole modal system,
+    /// in the single-frequency route and in the sweep. It cannot happen with dashpots ≥ 0 (the
     /// capacitance matrix is singular only with the whole system, which the pole test catches
     /// first), so the test makes one: an SDOF with Rayleigh α and a *negative* dashpot
-    /// `g = −α / V²` that cancels it, which leaves `1 + iω g s = 0` at ω_n.
+    /// `g = −α / V²` that cancels it, which leaves `1 + iω g s = 0` at ω_n — and the whole
+    /// system `z + iω g V² = 0` singular too, which the whole solve reports (no value) rather
+    /// than dividing by it.
     #[test]
-    fn singular_woodbury_system_falls_back_to_the_direct_solve() {
+    fn singular_woodbury_system_falls_back_to_the_whole_modal_system() {
         let model = crate::model::Model::from_json(
             r#"{"format": "damperlab-model", "version": 1,
                 "bodies": [{"id": "m", "mass": 2, "position": [0, 0], "guide": ["y"]}],
@@ -1103,22 +1212,25 @@ mod tests {
         let size = h.modal_force_size(&f.map(|c| c.norm()));
         let mut q = vec![C64::new(0.0, 0.0); 1];
         assert!(!h.modal_solve(omega, &p, &size, &mut q, &mut Vec::new()));
-        let direct = h.direct(omega, &f);
-        assert!(!direct.singular);
-        assert_eq!(h.solve(omega, &f).x, direct.x);
+        let whole = h.solve(omega, &f);
+        assert!(whole.singular);
+        assert_eq!(whole.dof(0, &modes), None);
         let rows = DMatrix::identity(1, 1);
         let hz = omega / std::f64::consts::TAU;
         let swept = h.sweep(&ex, Some(&rows), &[hz, 0.5 * hz], Quantity::Displacement);
-        assert_eq!(swept.values[0][0], Some(direct.x[0]));
-        // The other frequency stays on the modal route and solves the (altered) system.
+        assert_eq!(swept.values[0][0], None);
+        // The other frequency stays on the Woodbury route and solves the (altered) system,
+        // as the whole modal solve does.
         let w = 0.5 * omega;
         let z = C64::new(
             modes.omega[0].powi(2) - w * w,
             w * (asm.alpha + h.g[0] * h.v[(0, 0)].powi(2)),
         );
-        let expected = p[0] / z * modes.shapes[(0, 0)];
+        let expected = p[0] / z * modes.shapes[(0, 0)] * (ex.at(w)[0] / f[0]);
         let got = swept.values[0][1].unwrap();
-        assert!((got - expected * (ex.at(w)[0] / f[0])).norm() < 1e-12 * got.norm());
+        assert!((got - expected).norm() < 1e-12 * got.norm());
+        let whole = h.modal_dense(w, &ex.at(w)).x[0];
+        assert!((whole - expected).norm() < 1e-12 * got.norm());
     }
 
     /// The sweep's products (faer's kernel natively) agree with nalgebra's to rounding, on
