@@ -193,3 +193,34 @@ fn no_periodic_load() {
         periodic_response(&m, &a.assembly, &a.modes, a.poles.as_ref().unwrap(), 10).unwrap_err();
     assert!(e.to_string().contains("no periodic load"));
 }
+
+/// The static part beside a stiff joint: a 1 kg frame on a mount of k (100 down to 1e-5 N/m)
+/// with a 1 g sensor bolted on at 1e12 N/m, under its weight. Both sag by exactly −9.81/k
+/// (plus the joint's own 1e-12 compliance); the assembled K holds 1e12 + k, in which a k below
+/// about 1e-4 is lost, so its factorisation gave 0.1 % wrong at 0.01 N/m and, at 1e-5, refused
+/// the model as not held although its modes are all elastic.
+#[wasm_bindgen_test(unsupported = test)]
+fn static_part_beside_a_stiff_joint() {
+    for k in [100.0f64, 0.01, 1e-5] {
+        let m = model(&format!(
+            r#"{{"format": "damperlab-model", "version": 1,
+                "bodies": [{{"id": "frame", "mass": 1.0, "position": [0, 0], "guide": ["y"]}},
+                           {{"id": "sensor", "mass": 0.001, "position": [0, 0.01], "guide": ["y"]}}],
+                "springs": [{{"id": "mount", "kind": "coil", "from": "ground", "to": "frame", "from_at": [0, -0.1], "to_at": [0, 0], "k": {k:e}}},
+                            {{"id": "bolt", "kind": "bushing", "from": "frame", "to": "sensor", "at": [0, 0.01], "ky": 1e12}}],
+                "loads": [{{"id": "w", "kind": "periodic", "body": "frame", "base_hz": 1.0,
+                            "harmonics": [{{"order": 0, "fy": -9.81}}, {{"order": 1, "fy": 1.0}}]}}]}}"#
+        ));
+        let a = Analysis::new(&m).unwrap();
+        assert_eq!(a.modes.rigid_count(), 0);
+        let p = periodic_response(&m, &a.assembly, &a.modes, a.poles.as_ref().unwrap(), 8).unwrap();
+        for dof in 0..2 {
+            let x = p.static_part[dof];
+            let exact = -9.81 / k;
+            assert!(
+                (x - exact).abs() <= 1e-9 * exact.abs(),
+                "k {k:e}, DOF {dof}: {x} vs {exact}"
+            );
+        }
+    }
+}

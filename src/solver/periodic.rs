@@ -8,7 +8,7 @@
 //! problem (`|λ|/2π`, with `ζ = −Re λ/|λ|`), which a strong dashpot moves far from every
 //! undamped frequency.
 
-use nalgebra::{Cholesky, DVector};
+use nalgebra::DVector;
 
 use super::assemble::Assembly;
 use super::error::SolveError;
@@ -102,23 +102,22 @@ pub fn periodic_response(
         ));
     };
 
+    let solver = Harmonic::new(asm, modes, Method::Auto);
     let mut static_part = DVector::zeros(n);
-    if let Some((_, f0)) = terms.iter().find(|(o, _)| *o == 0) {
-        let f0 = f0.map(|c| c.re);
-        if f0.iter().any(|v| *v != 0.0) {
-            if modes.rigid_count() > 0 {
-                return Err(SolveError::NotHeld {
-                    rigid_modes: modes.rigid_count(),
-                });
-            }
-            let chol = Cholesky::new(asm.stiffness.clone()).ok_or(SolveError::NotHeld {
-                rigid_modes: modes.rigid_count().max(1),
-            })?;
-            static_part = chol.solve(&f0);
+    if let Some((_, f0)) = terms.iter().find(|(o, _)| *o == 0)
+        && f0.iter().any(|v| v.re != 0.0)
+    {
+        if modes.rigid_count() > 0 {
+            return Err(SolveError::NotHeld {
+                rigid_modes: modes.rigid_count(),
+            });
         }
+        // By the modes (`Σ φ_i φ_iᵀ F / ω_i²`), not by factoring the assembled K, in which a
+        // 1e12 N/m joint's stiffness swamps a soft mount's few N/m.
+        let f0 = f0.map(|c| C64::new(c.re, 0.0));
+        static_part = solver.solve(0.0, &f0).x.map(|c| c.re);
     }
 
-    let solver = Harmonic::new(asm, modes, Method::Auto);
     let mut harmonics = Vec::new();
     let mut near_resonance = Vec::new();
     for (order, force) in terms.iter().filter(|(o, _)| *o > 0) {
