@@ -502,3 +502,39 @@ fn a_very_stiff_joint_barely_deforms_in_the_soft_modes() {
         }
     }
 }
+
+/// A 1 kg frame held by a 100 N/m mount in x and a 400 N/m mount in y, with a 1 g sensor bolted
+/// on at 1e12 N/m: its two soft modes (ω² ≈ 99.9 and 399.6) are one spring's each, whatever
+/// the joint's 1e15 rad²/s² modes above them. (A tolerance against the largest ω² grouped them
+/// as one repeated frequency and gave both the average, 20 % and 80 %, and advised stiffening
+/// the y mount to raise the x mode.)
+#[wasm_bindgen_test(unsupported = test)]
+fn soft_modes_beside_a_stiff_joint_keep_their_own_shares() {
+    let m = model(
+        r#"{"format": "damperlab-model", "version": 1,
+            "bodies": [{"id": "frame", "mass": 1.0, "position": [0, 0], "guide": ["x", "y"]},
+                       {"id": "sensor", "mass": 0.001, "position": [0, 0.01], "guide": ["x", "y"]}],
+            "springs": [{"id": "mount-x", "kind": "coil", "from": "ground", "to": "frame", "from_at": [-0.1, 0], "to_at": [0, 0], "k": 100},
+                        {"id": "mount-y", "kind": "coil", "from": "ground", "to": "frame", "from_at": [0, -0.1], "to_at": [0, 0], "k": 400},
+                        {"id": "bolt", "kind": "bushing", "from": "frame", "to": "sensor", "at": [0, 0.01], "kx": 1e12, "ky": 1e12}]}"#,
+    );
+    let (a, e) = energy_of(&m);
+    assert_eq!(a.modes.rigid_count(), 0);
+    assert_close(a.modes.omega[0].powi(2), 100.0 / 1.001, 1e-9);
+    assert_close(a.modes.omega[1].powi(2), 400.0 / 1.001, 1e-9);
+    for (i, own) in [(0, 0), (1, 1)] {
+        let springs = e.modes[i].springs.as_ref().unwrap();
+        assert!(
+            springs[own].share > 1.0 - 1e-6,
+            "mode {}: {:?}",
+            i + 1,
+            springs
+        );
+        assert!(
+            springs[1 - own].share < 1e-6,
+            "mode {}: {:?}",
+            i + 1,
+            springs
+        );
+    }
+}

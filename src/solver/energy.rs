@@ -30,7 +30,9 @@
 //!
 //! **Repeated frequencies.** Modes of one frequency have no unique shapes (physics.md § 5),
 //! and one shape's shares depend on the basis the eigensolver chose. Modes whose ω² agree to
-//! [`REPEATED_TOLERANCE`] of the largest form a group, and each reports the group's shares
+//! within what the eigensolver resolves ([`REPEATED_TOLERANCE`] of the larger one, or of the
+//! largest ω² of all where the modes came from the route whose error is absolute) form a
+//! group, and each reports the group's shares
 //! averaged — the trace over the eigenspace, which no basis changes. The sensitivity is then
 //! that of the group's mean ω². Rigid-body modes form one such group.
 //!
@@ -46,11 +48,15 @@ use super::assemble::Assembly;
 use super::modes::Modes;
 use crate::model::Model;
 
-/// Elastic modes whose ω² differ by at most this fraction of the largest ω² share a frequency.
-/// The eigensolver resolves ω² to about `n ε ω²_max` and a shape to about `n ε ω²_max / gap`,
-/// so the individual shapes (and shares) of modes this close are uncertain in their third
-/// digit or worse and only their sum means something; modes farther apart, however far below
-/// ω²_max (the soft modes beside a 1e12 N/m joint), keep their own shares.
+/// Elastic modes whose ω² differ by at most this fraction of the resolution share a
+/// frequency: of the larger ω² of the two, or, when every elastic ω² is within
+/// [`RESOLVED`](super::modes::RESOLVED) of the largest (so that the modes may come from the
+/// fast route, whose error is about `n ε ω²_max`), of the largest ω². A shape is resolved to
+/// about the eigenvalue's error over the gap, so the individual shapes (and shares) of modes
+/// this close are uncertain in their third digit or worse and only their sum means something.
+/// A model with a wider spread (the soft modes beside a 1e12 N/m joint) has its modes from the
+/// graded route, which keeps each ω² to a relative accuracy: its soft modes 100 and 400 rad²/s²
+/// apart keep their own shares, where ω²_max = 1e15 would have merged them.
 pub const REPEATED_TOLERANCE: f64 = 1e-12;
 
 /// One spring's part in one mode.
@@ -277,18 +283,33 @@ fn group_bodies(
         .collect()
 }
 
-/// Whether consecutive modes `prev` and `i` share a frequency (see [`frequency_groups`]).
-fn same_frequency(modes: &Modes, lambda_max: f64, prev: usize, i: usize) -> bool {
+/// Whether consecutive modes `prev` and `i` share a frequency (see [`frequency_groups`]);
+/// `floor` is [`absolute_resolution`].
+fn same_frequency(modes: &Modes, floor: f64, prev: usize, i: usize) -> bool {
     let lambda = |i: usize| modes.omega[i] * modes.omega[i];
     if modes.rigid[i] || modes.rigid[prev] {
         modes.rigid[i] && modes.rigid[prev]
     } else {
-        lambda(i) - lambda(prev) <= REPEATED_TOLERANCE * lambda_max
+        lambda(i) - lambda(prev) <= REPEATED_TOLERANCE * lambda(i).max(floor)
     }
 }
 
-fn largest_lambda(modes: &Modes) -> f64 {
-    modes.omega.iter().map(|w| w * w).fold(0.0, f64::max)
+/// The ω² to which [`REPEATED_TOLERANCE`] applies at least: the largest ω² when every elastic
+/// ω² is within [`RESOLVED`](super::modes::RESOLVED) of it (the modes may be the fast route's,
+/// whose error is absolute), else 0 (they are the graded route's, accurate relatively).
+fn absolute_resolution(modes: &Modes) -> f64 {
+    let elastic = || {
+        (0..modes.len())
+            .filter(|&i| !modes.rigid[i])
+            .map(|i| modes.omega[i].powi(2))
+    };
+    let top = elastic().fold(0.0, f64::max);
+    let bottom = elastic().fold(f64::INFINITY, f64::min);
+    if bottom >= super::modes::RESOLVED * top {
+        top
+    } else {
+        0.0
+    }
 }
 
 /// The group of [`frequency_groups`] that holds mode i, found from i's neighbours.
@@ -296,26 +317,26 @@ fn group_of(modes: &Modes, i: usize) -> Option<Range<usize>> {
     if i >= modes.len() {
         return None;
     }
-    let lambda_max = largest_lambda(modes);
+    let floor = absolute_resolution(modes);
     let mut start = i;
-    while start > 0 && same_frequency(modes, lambda_max, start - 1, start) {
+    while start > 0 && same_frequency(modes, floor, start - 1, start) {
         start -= 1;
     }
     let mut end = i + 1;
-    while end < modes.len() && same_frequency(modes, lambda_max, end - 1, end) {
+    while end < modes.len() && same_frequency(modes, floor, end - 1, end) {
         end += 1;
     }
     Some(start..end)
 }
 
 /// Consecutive modes of one frequency: the rigid-body modes, then elastic modes whose ω²
-/// differ by at most [`REPEATED_TOLERANCE`] of the largest.
+/// differ by at most [`REPEATED_TOLERANCE`] of the resolution (see [`same_frequency`]).
 fn frequency_groups(modes: &Modes) -> Vec<Range<usize>> {
-    let lambda_max = largest_lambda(modes);
+    let floor = absolute_resolution(modes);
     let mut groups: Vec<Range<usize>> = Vec::new();
     for i in 0..modes.len() {
         if let Some(last) = groups.last_mut()
-            && same_frequency(modes, lambda_max, last.end - 1, i)
+            && same_frequency(modes, floor, last.end - 1, i)
         {
             last.end = i + 1;
             continue;
