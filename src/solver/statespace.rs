@@ -303,7 +303,10 @@ pub fn damped_poles(asm: &Assembly, modes: &Modes) -> Result<DampedPoles, SolveE
         .filter(|l| l.im > REAL_TOLERANCE * l.norm())
         .map(|l| Pole {
             omega_n: l.norm(),
-            zeta: -l.re / l.norm(),
+            // A model's springs, masses and dashpots (all ≥ 0) only take energy out: no pole
+            // lies right of the axis, and a real part of +4e-41 on a 5 MHz mode (ζ = −4e-41,
+            // where +1e-19 is exact) is the state matrix's rounding, read as 0.
+            zeta: (-l.re / l.norm()).max(0.0),
             omega_d: l.im,
             mode: None,
         })
