@@ -379,3 +379,87 @@ fn truncations_and_deletions_never_panic() {
         }
     }
 }
+
+/// A list over its limit is refused whole, before its entries are read; the problems of a
+/// list within it are listed up to 100 and counted beyond. (A 1.4 KB share link inflates to a
+/// million empty bodies: that used to be a million messages, 263 MB, before any limit.)
+#[wasm_bindgen_test(unsupported = test)]
+fn a_flood_of_bad_entries_gives_a_screenful_of_problems() {
+    let many = |key: &str, n: usize| {
+        format!(
+            r#"{{"format": "damperlab-model", "version": 1, "bodies": [], "{key}": [{}]}}"#,
+            vec!["{}"; n].join(",")
+        )
+    };
+    let e = error(&many("springs", 200_000).replace(r#""bodies": [], "#, ""));
+    let lines: Vec<&str> = e.lines().collect();
+    assert!(lines.len() <= 3, "{e}");
+    assert!(
+        e.contains("the model has 200000 springs; at most 5000 are accepted"),
+        "{e}"
+    );
+    assert!(!e.contains("springs[0]"), "entries were read:\n{e}");
+    let bodies = format!(
+        r#"{{"format": "damperlab-model", "version": 1, "bodies": [{}]}}"#,
+        vec!["{}"; 600].join(",")
+    );
+    rejects(
+        &bodies,
+        "the model has 600 bodies; at most 500 are accepted",
+    );
+    // 400 empty bodies, each missing its id, mass and position: 100 listed, the rest counted.
+    let e = error(&many("loads", 0).replace(
+        r#""bodies": []"#,
+        &format!(r#""bodies": [{}]"#, vec!["{}"; 400].join(",")),
+    ));
+    let lines: Vec<&str> = e.lines().collect();
+    assert_eq!(lines.len(), 101, "{e}");
+    assert!(lines[0].starts_with("bodies[0]"), "{e}");
+    let last = lines[100];
+    assert!(
+        last.starts_with("and ") && last.ends_with("more problems (the first 100 are listed)"),
+        "{last}"
+    );
+    let more: usize = last["and ".len()..]
+        .split(' ')
+        .next()
+        .unwrap()
+        .parse()
+        .unwrap();
+    assert!(more >= 300, "{last}");
+}
+
+/// An id is shown as a reader can see it: a line break in it cannot forge a line of the
+/// message, an escape sequence cannot reach the terminal, a 100 000-character id is cut; and
+/// characters that show nothing or turn the text (a zero-width space, a right-to-left
+/// override) are refused, so that two ids that look alike are alike.
+#[wasm_bindgen_test(unsupported = test)]
+fn ids_are_shown_as_seen_and_invisible_characters_refused() {
+    let e = error(&edited(
+        r#""id": "block""#,
+        r#""id": "x\n\u001b[31mbodies[0] (\"mass\")""#,
+    ));
+    assert!(
+        e.starts_with("bodies[0] (\"x\u{fffd}\u{fffd}[31mbodies[0] (\"mass\")\"): id"),
+        "{e}"
+    );
+    assert!(
+        !e.lines().any(|l| l.starts_with("bodies[0] (\"mass\")")),
+        "a forged line:\n{e}"
+    );
+    assert!(!e.contains('\u{1b}'), "{e}");
+    let long = "b".repeat(100_000);
+    let e = error(&edited(r#""id": "block""#, &format!(r#""id": "{long}""#)));
+    assert!(e.len() < 1000, "{} characters", e.len());
+    assert!(e.contains(&format!("(\"{}…\")", "b".repeat(40))), "{e}");
+    for (id, shown) in [
+        ("\u{200b}", "U+200B"),
+        ("\u{202e}tlob", "U+202E"),
+        ("blo\u{ad}ck", "U+00AD"),
+    ] {
+        rejects(
+            &edited(r#""id": "block""#, &format!(r#""id": "{id}""#)),
+            &format!("must not contain {shown}"),
+        );
+    }
+}

@@ -660,3 +660,17 @@ fn frf_notes_a_model_without_a_harmonic_load() {
     assert!(!err.contains("note"), "{err}");
     std::fs::remove_dir_all(dir).ok();
 }
+
+/// A file larger than a model may be is refused after reading one byte past the limit, not
+/// read whole: an endless one (`/dev/zero`) ends too.
+#[cfg(unix)]
+#[test]
+fn an_endless_file_is_refused_unread() {
+    let (code, out, err) = damperlab(&["check", "/dev/zero"]);
+    assert_eq!(code, 1, "{err}");
+    assert!(out.is_empty());
+    assert!(
+        err.contains("/dev/zero is not a valid model:\nthe model is larger than 4194304 bytes"),
+        "{err}"
+    );
+}

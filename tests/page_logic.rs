@@ -113,6 +113,31 @@ fn opening_files() {
             .text
             .contains("line 1, column 3")
     );
+    // A file too large to read is refused unread (the page asks its size first), with why.
+    let reason = damperlab::model::file::too_large(5 << 30).unwrap();
+    assert!(damperlab::model::file::too_large(4 << 20).is_none());
+    let huge = s
+        .apply(Action::OpenRefused {
+            name: "huge.json".into(),
+            reason: reason.clone(),
+        })
+        .unwrap();
+    assert_eq!(huge.file, s.file);
+    assert_eq!(huge.document, s.document);
+    assert_eq!(
+        huge.notice.as_ref().unwrap().text,
+        format!("“huge.json” was not opened — the current model is kept: {reason}")
+    );
+    assert!(reason.contains("5368709120 bytes; the largest accepted is 4194304"));
+    // A byte-order mark (as Windows editors write) is not part of the JSON.
+    let text = damperlab::catalog::get("sdof").unwrap().json;
+    let marked = s
+        .apply(Action::OpenText {
+            name: "bom.json".into(),
+            text: format!("\u{feff}{text}"),
+        })
+        .unwrap();
+    assert_eq!(marked.source, Source::File("bom.json".into()));
     let text = damperlab::catalog::get("sdof").unwrap().json.to_owned();
     let good = bad
         .apply(Action::OpenText {

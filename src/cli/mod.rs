@@ -263,11 +263,38 @@ where
 
 fn load(args: &FileArgs) -> Result<(ModelFile, Model), Failure> {
     let path = &args.file;
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| Failure::usage(format!("cannot read {}: {e}", path.display())))?;
+    let text = read_bounded(path)?;
     Model::from_json(&text).map_err(|e| Failure {
         code: EXIT_INVALID_MODEL,
         message: format!("{} is not a valid model:\n{e}", path.display()),
+    })
+}
+
+/// The text of a model file, read no further than one byte past the largest accepted model
+/// (a 200 MB file, or `/dev/zero`, is refused without being read whole).
+fn read_bounded(path: &std::path::Path) -> Result<String, Failure> {
+    use std::io::Read;
+    let cannot = |e: std::io::Error| Failure::usage(format!("cannot read {}: {e}", path.display()));
+    let file = std::fs::File::open(path).map_err(cannot)?;
+    let limit = crate::model::file::MAX_TEXT_BYTES;
+    let mut bytes = Vec::new();
+    file.take(limit as u64 + 1)
+        .read_to_end(&mut bytes)
+        .map_err(cannot)?;
+    if bytes.len() > limit {
+        return Err(Failure {
+            code: EXIT_INVALID_MODEL,
+            message: format!(
+                "{} is not a valid model:\nthe model is larger than {limit} bytes, the largest accepted",
+                path.display()
+            ),
+        });
+    }
+    String::from_utf8(bytes).map_err(|_| {
+        Failure::usage(format!(
+            "cannot read {}: stream did not contain valid UTF-8",
+            path.display()
+        ))
     })
 }
 

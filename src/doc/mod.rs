@@ -232,6 +232,12 @@ pub enum Action {
         name: String,
         text: String,
     },
+    /// A file that could not be opened unread (too large, unreadable), and why: the current
+    /// model is kept.
+    OpenRefused {
+        name: String,
+        reason: String,
+    },
     /// A model with nothing but ground.
     NewModel,
     /// Open a model from a share link with the link's view: an undoable step, as opening any
@@ -433,6 +439,11 @@ impl AppState {
                     )));
                 }
             },
+            Action::OpenRefused { name, reason } => {
+                next.notice = Some(Notice::error(format!(
+                    "“{name}” was not opened — the current model is kept: {reason}"
+                )));
+            }
             Action::NewModel => {
                 let file = empty_model();
                 let Ok(model) = Model::check(&file) else {
@@ -930,7 +941,7 @@ pub fn message_for(e: &ModelError, target: Target, key: &str) -> String {
 
 /// A model error in one line for a notice: the first issue, and how many more.
 pub fn describe_error(e: &ModelError) -> String {
-    match e.issues.len() {
+    match e.count() {
         1 => e.first().to_string(),
         n => format!(
             "{} (and {} more problem{})",

@@ -2,6 +2,8 @@
 //! reference resolved to an index. It can only be made by [`Model::check`], so a `Model` that
 //! exists is physically meaningful: positive masses, existing bodies, finite numbers.
 
+use std::collections::HashSet;
+
 use nalgebra::Complex;
 
 use super::error::{Collection, Issues, Location, ModelError};
@@ -297,8 +299,8 @@ impl Checker<'_> {
         }
     }
 
-    fn id(&mut self, location: &Location, id: &str, seen: &[&str], what: &str) {
-        let bad_char = id.chars().find(|c| c.is_control() || "@:,.\"".contains(*c));
+    fn id(&mut self, location: &Location, id: &str, seen: &HashSet<&str>, what: &str) {
+        let bad_char = id.chars().find(|c| invisible(*c) || "@:,.\"".contains(*c));
         if id.trim().is_empty() {
             self.fail(
                 location,
@@ -392,10 +394,11 @@ impl Checker<'_> {
         }
 
         let mut bodies = Vec::with_capacity(file.bodies.len());
+        let mut seen = HashSet::new();
         for (i, b) in file.bodies.iter().enumerate() {
             let location = Location::element(Collection::Bodies, i, Some(&b.id));
-            let seen: Vec<&str> = file.bodies[..i].iter().map(|b| b.id.as_str()).collect();
             self.id(&location, &b.id, &seen, "body");
+            seen.insert(b.id.as_str());
             if b.id == GROUND {
                 self.fail(
                     &location,
@@ -432,10 +435,11 @@ impl Checker<'_> {
         };
 
         let mut loads = Vec::with_capacity(file.loads.len());
+        let mut seen = HashSet::new();
         for (i, l) in file.loads.iter().enumerate() {
             let location = Location::element(Collection::Loads, i, Some(&l.id));
-            let seen: Vec<&str> = file.loads[..i].iter().map(|l| l.id.as_str()).collect();
             self.id(&location, &l.id, &seen, "load");
+            seen.insert(l.id.as_str());
             if let Some(load) = self.load(&location, l, &bodies) {
                 loads.push(load);
             }
@@ -573,10 +577,11 @@ impl Checker<'_> {
     ) -> Vec<Link> {
         let views: Vec<LinkView> = views.collect();
         let mut links = Vec::with_capacity(views.len());
+        let mut seen = HashSet::new();
         for (i, v) in views.iter().enumerate() {
             let location = Location::element(collection, i, Some(v.id));
-            let seen: Vec<&str> = views[..i].iter().map(|v| v.id).collect();
             self.id(&location, v.id, &seen, what);
+            seen.insert(v.id);
             if let Some(link) = self.link(&location, v, what) {
                 links.push(link);
             }
@@ -1019,14 +1024,27 @@ impl<'f> LinkView<'f> {
 /// message cannot show). Written out rather than `{:?}`, whose escaping links Unicode's
 /// printability tables into the page.
 pub(crate) fn quoted_char(c: char) -> String {
-    if c.is_control() {
+    if invisible(c) {
         format!("U+{:04X}", c as u32)
     } else {
         format!("'{c}'")
     }
 }
 
-/// `c`, or `�` for a control character, in a quoted name.
+/// `c`, or `�` for a control or invisible character, in a quoted name.
 fn printable(c: char) -> char {
-    if c.is_control() { '\u{FFFD}' } else { c }
+    if invisible(c) { '\u{FFFD}' } else { c }
+}
+
+/// A control character, or one that shows nothing or turns the text around it: zero-width
+/// spaces and joiners, the soft hyphen, the direction marks, embeddings, overrides and
+/// isolates (U+202E would show "bolt" as "tlob"), the byte-order mark. Two ids that differ
+/// only by such a character look the same.
+pub(crate) fn invisible(c: char) -> bool {
+    c.is_control()
+        || matches!(c, '\u{00AD}' | '\u{061C}' | '\u{180E}' | '\u{FEFF}')
+        || ('\u{200B}'..='\u{200F}').contains(&c)
+        || ('\u{202A}'..='\u{202E}').contains(&c)
+        || ('\u{2060}'..='\u{2064}').contains(&c)
+        || ('\u{2066}'..='\u{2069}').contains(&c)
 }

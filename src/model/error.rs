@@ -59,9 +59,26 @@ impl fmt::Display for Issue {
         }
         match (&loc.element, loc.section) {
             (Some((collection, index, Some(id))), _) => {
+                // The id as a reader can see it: a line break or an escape sequence in it
+                // would forge a line of the message or reach the terminal, and a long one
+                // would fill the screen.
+                let mut shown: String = id
+                    .chars()
+                    .take(40)
+                    .map(|c| {
+                        if super::check::invisible(c) {
+                            '\u{FFFD}'
+                        } else {
+                            c
+                        }
+                    })
+                    .collect();
+                if id.chars().nth(40).is_some() {
+                    shown.push('…');
+                }
                 write!(
                     f,
-                    "{}[{index}] (\"{id}\"): {}",
+                    "{}[{index}] (\"{shown}\"): {}",
                     collection.key(),
                     self.message
                 )
@@ -75,10 +92,12 @@ impl fmt::Display for Issue {
     }
 }
 
-/// A model that cannot be used, with every issue found.
+/// A model that cannot be used, with the issues found (at most [`MAX_LISTED`]).
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct ModelError {
     pub issues: Vec<Issue>,
+    /// How many more problems were found beyond those listed.
+    pub more: usize,
 }
 
 impl ModelError {
@@ -88,7 +107,13 @@ impl ModelError {
                 location,
                 message: message.into(),
             }],
+            more: 0,
         }
+    }
+
+    /// How many problems were found, listed or not.
+    pub fn count(&self) -> usize {
+        self.issues.len() + self.more
     }
 
     /// The first issue, for a one-line message next to an edited field.
@@ -105,31 +130,57 @@ impl fmt::Display for ModelError {
             }
             write!(f, "{issue}")?;
         }
+        if self.more > 0 {
+            write!(
+                f,
+                "\nand {} more problems (the first {MAX_LISTED} are listed)",
+                self.more
+            )?;
+        }
         Ok(())
     }
 }
 
 impl std::error::Error for ModelError {}
 
+/// At most this many problems are listed; the rest are counted. (A 1.4 KB share link can
+/// inflate to a million empty bodies, each with its missing fields: a student needs the first
+/// screenful, not 263 MB of messages.)
+pub const MAX_LISTED: usize = 100;
+
 /// Collects issues while a model is read or checked.
 #[derive(Debug, Default)]
 pub(crate) struct Issues {
-    pub list: Vec<Issue>,
+    list: Vec<Issue>,
+    /// Problems found beyond [`MAX_LISTED`].
+    more: usize,
 }
 
 impl Issues {
     pub fn push(&mut self, location: Location, message: impl Into<String>) {
-        self.list.push(Issue {
-            location,
-            message: message.into(),
-        });
+        if self.list.len() < MAX_LISTED {
+            self.list.push(Issue {
+                location,
+                message: message.into(),
+            });
+        } else {
+            self.more += 1;
+        }
+    }
+
+    /// How many problems were found (listed or not).
+    pub fn count(&self) -> usize {
+        self.list.len() + self.more
     }
 
     pub fn into_result<T>(self, value: T) -> Result<T, ModelError> {
         if self.list.is_empty() {
             Ok(value)
         } else {
-            Err(ModelError { issues: self.list })
+            Err(ModelError {
+                issues: self.list,
+                more: self.more,
+            })
         }
     }
 }

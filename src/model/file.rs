@@ -16,6 +16,7 @@
 use serde::Serialize;
 use serde_json::{Map, Value};
 
+use super::check::{MAX_BODIES, MAX_ELEMENTS, MAX_HARMONICS, MAX_OUTPUTS};
 use super::error::{Collection, Issues, Location, ModelError};
 
 /// The `format` tag every model file carries.
@@ -350,20 +351,23 @@ pub struct OutputFile {
     pub label: Option<String>,
 }
 
+/// Why a model text of `bytes` bytes is refused unread, if it is: more than
+/// [`MAX_TEXT_BYTES`]. (The page and the command line ask before they read a file whole.)
+pub fn too_large(bytes: usize) -> Option<String> {
+    (bytes > MAX_TEXT_BYTES).then(|| {
+        format!("the model is {bytes} bytes; the largest accepted is {MAX_TEXT_BYTES} bytes")
+    })
+}
+
 impl ModelFile {
     /// Reads a model from JSON text, reporting every structural problem.
     /// It does not check the physics (masses, references…): [`super::Model::check`] does.
     pub fn from_json(text: &str) -> Result<ModelFile, ModelError> {
-        if text.len() > MAX_TEXT_BYTES {
-            return Err(ModelError::single(
-                Location::default(),
-                format!(
-                    "the model is {} bytes; the largest accepted is {} bytes",
-                    text.len(),
-                    MAX_TEXT_BYTES
-                ),
-            ));
+        if let Some(message) = too_large(text.len()) {
+            return Err(ModelError::single(Location::default(), message));
         }
+        // A byte-order mark (Windows editors write one) is not part of the JSON.
+        let text = text.strip_prefix('\u{FEFF}').unwrap_or(text);
         // Bytes, not `from_str`: the same reading for UTF-8 text, and every JSON the crate reads
         // (files, autosave, links' inflated bytes) then shares one parser in the page.
         let value: Value = serde_json::from_slice(text.as_bytes()).map_err(|e| {
@@ -390,11 +394,11 @@ impl ModelFile {
         let mut top = Obj::new(map, Location::default(), &mut issues);
         let name = top.opt_string("name");
         let description = top.opt_string("description");
-        let bodies = top.list("bodies", true);
-        let springs = top.list("springs", false);
-        let dashpot_items = top.list("dampers", false);
+        let bodies = top.list("bodies", true, MAX_BODIES);
+        let springs = top.list("springs", false, MAX_ELEMENTS);
+        let dashpot_items = top.list("dampers", false, MAX_ELEMENTS);
         let rayleigh = top.opt_object("rayleigh");
-        let loads = top.list("loads", false);
+        let loads = top.list("loads", false, MAX_ELEMENTS);
         let analysis = top.opt_object("analysis");
         top.finish(&TOP_FIELDS, "a model");
 
@@ -680,12 +684,25 @@ impl<'m, 'i> Obj<'m, 'i> {
         }
     }
 
-    fn list(&mut self, field: &str, required: bool) -> Vec<&'m Value> {
+    /// The list `field`, or none with a problem when it holds more than `limit` entries (which
+    /// are then not read one by one).
+    fn list(&mut self, field: &str, required: bool, limit: usize) -> Vec<&'m Value> {
         match self.map.get(field) {
             None => {
                 if required {
                     self.missing(field, "a list");
                 }
+                Vec::new()
+            }
+            Some(Value::Array(items)) if items.len() > limit => {
+                // As the check words it for a model built otherwise (the editor's).
+                let n = items.len();
+                let message = match field {
+                    "harmonics" => format!("harmonics has {n} terms; at most {limit} are accepted"),
+                    "outputs" => format!("{n} outputs; at most {limit} are accepted"),
+                    _ => format!("the model has {n} {field}; at most {limit} are accepted"),
+                };
+                self.problem(field, message);
                 Vec::new()
             }
             Some(Value::Array(items)) => items.iter().collect(),
@@ -755,9 +772,9 @@ fn read_list<T>(
         };
         let id = map.get("id").and_then(Value::as_str);
         let location = Location::element(collection, index, id);
-        let before = issues.list.len();
+        let before = issues.count();
         let value = read(map, location, issues);
-        if let (Some(v), true) = (value, issues.list.len() == before) {
+        if let (Some(v), true) = (value, issues.count() == before) {
             out.push(v);
         }
     }
@@ -1075,7 +1092,7 @@ fn read_load(
         }
         LoadKind::Periodic => {
             load.base_hz = o.number("base_hz", "the base frequency, Hz");
-            let terms = o.list("harmonics", true);
+            let terms = o.list("harmonics", true, MAX_HARMONICS);
             let mut harmonics = Vec::with_capacity(terms.len());
             for (i, term) in terms.into_iter().enumerate() {
                 let field = format!("harmonics[{i}]");
@@ -1186,7 +1203,7 @@ fn read_analysis(map: &Map<String, Value>, issues: &mut Issues) -> AnalysisFile 
         &[("linear", Spacing::Linear), ("log", Spacing::Log)],
     );
     let excitation_hz = o.opt_number("excitation_hz");
-    let outputs = o.list("outputs", false);
+    let outputs = o.list("outputs", false, MAX_OUTPUTS);
     o.finish(
         &[
             "f_min_hz",

@@ -531,13 +531,7 @@ pub fn App() -> Html {
             else {
                 return;
             };
-            let name = file.name();
-            let state = state.clone();
-            wasm_bindgen_futures::spawn_local(async move {
-                let text = wasm_bindgen_futures::JsFuture::from(file.text()).await;
-                let text = text.ok().and_then(|t| t.as_string()).unwrap_or_default();
-                state.dispatch(Action::OpenText { name, text });
-            });
+            super::open_file(&state, file);
         })
     };
     let embed = state.embed;

@@ -121,20 +121,9 @@ pub fn Header() -> Html {
             let Some(file) = input.files().and_then(|list| list.get(0)) else {
                 return;
             };
-            let name = file.name();
-            let state = state.clone();
             // Let the same file be chosen again after an edit.
             input.set_value("");
-            wasm_bindgen_futures::spawn_local(async move {
-                let text = wasm_bindgen_futures::JsFuture::from(file.text()).await;
-                match text.ok().and_then(|t| t.as_string()) {
-                    Some(text) => state.dispatch(Action::OpenText { name, text }),
-                    None => state.dispatch(Action::OpenText {
-                        name,
-                        text: String::new(),
-                    }),
-                }
-            });
+            super::open_file(&state, file);
         })
     };
     let sharing = use_state(|| false);

@@ -68,6 +68,28 @@ pub fn send<E: 'static>(state: &StateHandle, action: Action) -> Callback<E> {
     Callback::from(move |_| state.dispatch(action.clone()))
 }
 
+/// Opens a model file the student chose or dropped: refused unread when it is larger than a
+/// model may be (a multi-gigabyte file would not fit the page's memory), else read and opened
+/// (or its problems shown, the current model kept).
+pub fn open_file(state: &StateHandle, file: web_sys::File) {
+    let name = file.name();
+    if let Some(reason) = crate::model::file::too_large(file.size() as usize) {
+        state.dispatch(Action::OpenRefused { name, reason });
+        return;
+    }
+    let state = state.clone();
+    wasm_bindgen_futures::spawn_local(async move {
+        let text = wasm_bindgen_futures::JsFuture::from(file.text()).await;
+        match text.ok().and_then(|t| t.as_string()) {
+            Some(text) => state.dispatch(Action::OpenText { name, text }),
+            None => state.dispatch(Action::OpenRefused {
+                name,
+                reason: "the browser could not read the file".to_owned(),
+            }),
+        }
+    });
+}
+
 /// Calls `on_size(width, height, device pixel ratio)` (CSS px) now and whenever `element`'s box
 /// changes size; the returned teardown stops watching. For effects that size a canvas.
 fn observe_size(
