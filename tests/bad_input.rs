@@ -241,7 +241,7 @@ fn bad_values() {
     );
     rejects(
         &edited(r#""points": 1000"#, r#""points": 1"#),
-        "analysis: points must be between 2 and 20000, got 1",
+        "analysis: points must be a whole number from 2 to 20000, got 1",
     );
     rejects(
         &edited(r#""points": 1000"#, r#""points": 2.5"#),
@@ -462,4 +462,45 @@ fn ids_are_shown_as_seen_and_invisible_characters_refused() {
             &format!("must not contain {shown}"),
         );
     }
+}
+
+/// Messages give a number as a reader can take it in: 1e308 in scientific notation rather
+/// than 309 digits, a number written with 100 000 digits cut, a count beyond any whole number
+/// refused for its range (not "must be a whole number"), an angle out of range said to be so.
+#[wasm_bindgen_test(unsupported = test)]
+fn numbers_in_messages_are_short_and_say_what_is_wrong() {
+    rejects(
+        &edited(r#""mass": 10.0,"#, r#""mass": 1e308,"#),
+        "mass must be a finite number of at most 1e12 kg, got 1e308",
+    );
+    rejects(
+        &edited(r#""mass": 10.0,"#, r#""mass": -1e-30,"#),
+        "mass must be > 0, got -1e-30",
+    );
+    let digits = format!("1{}", "0".repeat(100_000));
+    let e = error(&edited(
+        r#""mass": 10.0,"#,
+        &format!(r#""mass": {digits},"#),
+    ));
+    assert!(
+        e.len() < 300,
+        "{} characters:\n{}",
+        e.len(),
+        &e[..300.min(e.len())]
+    );
+    let e = error(&edited(
+        r#""mass": 10.0,"#,
+        &format!(r#""mass": "{digits}","#),
+    ));
+    assert!(e.len() < 300, "{} characters", e.len());
+    let with_points = |p: &str| edited(r#""points": 1000"#, &format!(r#""points": {p}"#));
+    rejects(
+        &with_points("1e30"),
+        "analysis: points must be a whole number from 2 to 20000",
+    );
+    assert!(!error(&with_points("1e30")).contains("18446744073709551615"));
+    rejects(
+        &with_points("2.5"),
+        "points must be a whole number ≥ 0, got the number 2.5",
+    );
 }

@@ -207,7 +207,8 @@ impl Checker<'_> {
                 location,
                 field,
                 format!(
-                    "{field} must be a finite number of at most {MAX_VALUE:e} {unit}, got {value}"
+                    "{field} must be a finite number of at most {MAX_VALUE:e} {unit}, got {}",
+                    shown(value)
                 ),
             );
             return None;
@@ -224,7 +225,11 @@ impl Checker<'_> {
     ) -> Option<f64> {
         let v = self.finite(location, field, value, unit)?;
         if v < 0.0 {
-            self.fail(location, field, format!("{field} must be ≥ 0, got {value}"));
+            self.fail(
+                location,
+                field,
+                format!("{field} must be ≥ 0, got {}", shown(value)),
+            );
             return None;
         }
         Some(v)
@@ -239,7 +244,11 @@ impl Checker<'_> {
     ) -> Option<f64> {
         let v = self.finite(location, field, value, unit)?;
         if v <= 0.0 {
-            self.fail(location, field, format!("{field} must be > 0, got {value}"));
+            self.fail(
+                location,
+                field,
+                format!("{field} must be > 0, got {}", shown(value)),
+            );
             return None;
         }
         Some(v)
@@ -257,7 +266,10 @@ impl Checker<'_> {
             self.fail(
                 location,
                 field,
-                format!("{field} must be at least {MIN_MASS:e} {unit}, got {value}"),
+                format!(
+                    "{field} must be at least {MIN_MASS:e} {unit}, got {}",
+                    shown(value)
+                ),
             );
             return None;
         }
@@ -279,7 +291,10 @@ impl Checker<'_> {
             self.fail(
                 location,
                 field,
-                format!("{field} must be a finite angle in degrees, got {deg}"),
+                format!(
+                    "{field} must be an angle within ±1e6 degrees, got {}",
+                    shown(deg)
+                ),
             );
             return None;
         }
@@ -293,7 +308,11 @@ impl Checker<'_> {
             self.fail(
                 location,
                 field,
-                format!("{field} must be a point with coordinates within ±{MAX_COORDINATE:e} m, got [{}, {}]", p[0], p[1]),
+                format!(
+                    "{field} must be a point with coordinates within ±{MAX_COORDINATE:e} m, got [{}, {}]",
+                    shown(p[0]),
+                    shown(p[1])
+                ),
             );
             None
         }
@@ -787,10 +806,15 @@ impl Checker<'_> {
                         self.fail(
                             location,
                             &field,
-                            format!(
-                                "{field}.order must be at most {MAX_HARMONICS}, got {}",
-                                h.order
-                            ),
+                            // u32::MAX stands for an order beyond any u32 (1e10).
+                            if h.order == u32::MAX {
+                                format!("{field}.order must be at most {MAX_HARMONICS}")
+                            } else {
+                                format!(
+                                    "{field}.order must be at most {MAX_HARMONICS}, got {}",
+                                    h.order
+                                )
+                            },
                         );
                         ok = false;
                         continue;
@@ -894,10 +918,17 @@ impl Checker<'_> {
         }
         if let Some(p) = a.points {
             if !(2..=MAX_POINTS).contains(&p) {
+                // u64::MAX stands for a count that is no whole number in range (a fraction
+                // typed in the page, a number beyond any count in a file).
+                let got = if p == u64::MAX {
+                    String::new()
+                } else {
+                    format!(", got {p}")
+                };
                 self.fail(
                     &loc,
                     "points",
-                    format!("points must be between 2 and {MAX_POINTS}, got {p}"),
+                    format!("points must be a whole number from 2 to {MAX_POINTS}{got}"),
                 );
             } else {
                 sweep.points = p as usize;
@@ -1028,6 +1059,17 @@ pub(crate) fn quoted_char(c: char) -> String {
         format!("U+{:04X}", c as u32)
     } else {
         format!("'{c}'")
+    }
+}
+
+/// A value as a message shows it: as typed when it is short (`-1`, `0.25`), in scientific
+/// notation when Rust's own writing would spell out hundreds of digits (`1e308`, `1e-30`).
+pub(crate) fn shown(v: f64) -> String {
+    let plain = format!("{v}");
+    if plain.len() <= 16 {
+        plain
+    } else {
+        format!("{v:e}")
     }
 }
 

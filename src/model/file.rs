@@ -530,7 +530,7 @@ fn describe(value: &Value) -> String {
     match value {
         Value::Null => "null".to_owned(),
         Value::Bool(b) => format!("{b}"),
-        Value::Number(n) => format!("the number {n}"),
+        Value::Number(n) => format!("the number {}", number_text(n)),
         Value::String(s) => format!("the string {}", compact(&Value::String(s.clone()))),
         Value::Array(_) => "a list".to_owned(),
         Value::Object(_) => "an object".to_owned(),
@@ -541,10 +541,25 @@ fn describe(value: &Value) -> String {
 fn not_a_number(field: &str, value: &Value) -> String {
     match value {
         // A parsed number is kept as text; only one beyond f64's range fails to read.
-        Value::Number(n) => {
-            format!("{field} is out of range: {n} is beyond the largest number (about 1.8e308)")
-        }
+        Value::Number(n) => format!(
+            "{field} is out of range: {} is beyond the largest number (about 1.8e308)",
+            number_text(n)
+        ),
         other => format!("{field} must be a number, got {}", describe(other)),
+    }
+}
+
+/// A number as written in the file, or in scientific notation (or cut) when it is written
+/// with more than 24 characters: a number of 100 000 digits is not echoed whole.
+fn number_text(n: &serde_json::Number) -> String {
+    let text = n.to_string();
+    if text.len() <= 24 {
+        return text;
+    }
+    match text.parse::<f64>() {
+        Ok(v) if v.is_finite() => format!("{v:e}"),
+        // The text is JSON's number syntax: ASCII, so any byte is a boundary.
+        _ => format!("{}…", &text[..20]),
     }
 }
 
@@ -624,10 +639,18 @@ impl<'m, 'i> Obj<'m, 'i> {
         self.opt_number(field)
     }
 
+    /// A whole number ≥ 0; one beyond any u64 (1e30) is `u64::MAX`, which the check refuses
+    /// as out of range.
     fn opt_integer(&mut self, field: &str) -> Option<u64> {
         let value = self.map.get(field)?;
         match value.as_u64() {
             Some(x) => Some(x),
+            None if value
+                .as_f64()
+                .is_some_and(|v| v >= 1.8e19 && v.fract() == 0.0) =>
+            {
+                Some(u64::MAX)
+            }
             None => {
                 let message = format!(
                     "{field} must be a whole number ≥ 0, got {}",
@@ -1158,6 +1181,8 @@ fn read_harmonic(m: &Map<String, Value>, field: &str, o: &mut Obj<'_, '_>) -> Op
     let order = match m.get("order") {
         Some(v) => match v.as_u64().and_then(|n| u32::try_from(n).ok()) {
             Some(n) => Some(n),
+            // A whole number beyond u32 is out of the check's range, as a large one is.
+            None if v.as_f64().is_some_and(|x| x >= 0.0 && x.fract() == 0.0) => Some(u32::MAX),
             None => {
                 o.problem(
                     field,
