@@ -351,6 +351,51 @@ fn numbers_as_typed() {
             .unwrap_err()
             .contains("too large")
     );
+    // A comma that reads as a thousands separator is refused, not taken as a decimal comma.
+    for typed in ["1,000", "12,500", "-250,000"] {
+        let e = parse_number(typed).unwrap_err();
+        assert!(e.contains("without a separator (1000)"), "{typed}: {e}");
+    }
+    assert_eq!(parse_number("0,125"), Ok(0.125));
+    assert_eq!(parse_number("1,25"), Ok(1.25));
+    assert_eq!(parse_number("1,0005"), Ok(1.0005));
+    // The minus sign − after a relative operator too, and the message quotes what was typed.
+    assert_eq!(parse_value("×−2", 3.0), Ok(-6.0));
+    assert_eq!(parse_value("/−2", 3.0), Ok(-1.5));
+    assert_eq!(
+        parse_value("xyz", 3.0),
+        Err("\"xyz\" is not a number, nor a change such as ×1.2, /2 or +20 %".to_owned())
+    );
+    // A relative value is rounded to 12 significant digits: no floating-point noise shown.
+    assert_eq!(parse_value("×1.2", 12.0), Ok(14.4));
+    assert_eq!(parse_value("+20 %", 17.28), Ok(20.736));
+    // A factor of 0 stays 0: said, not silently kept.
+    assert!(
+        parse_value("+20 %", 0.0)
+            .unwrap_err()
+            .contains("it is 0: type the number itself")
+    );
+}
+
+/// Rounding to significant digits holds across the whole range of doubles (a scale factor
+/// 10^k overflowed below about 1e-295 and gave NaN).
+#[wasm_bindgen_test(unsupported = test)]
+fn rounding_to_significant_digits_across_the_range() {
+    use damperlab::doc::edit::round_sig;
+    assert_eq!(round_sig(0.1 + 1e-17, 6), 0.1);
+    assert_eq!(round_sig(123456.789, 3), 123000.0);
+    assert_eq!(round_sig(-0.000123456, 2), -0.00012);
+    assert_eq!(round_sig(1.2345e-310, 3), 1.23e-310);
+    assert_eq!(round_sig(f64::MAX, 3), f64::MAX);
+    assert_eq!(round_sig(0.0, 4), 0.0);
+    for k in -300..300 {
+        let x = 7.654321 * 10f64.powi(k);
+        let r = round_sig(x, 3);
+        assert!(
+            r.is_finite() && (r - x).abs() <= 5e-3 * x.abs(),
+            "{x:e} → {r:e}"
+        );
+    }
 }
 
 #[wasm_bindgen_test(unsupported = test)]

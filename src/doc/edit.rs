@@ -668,17 +668,19 @@ fn add_body(
     Ok(())
 }
 
-/// `x` rounded to `digits` significant digits.
+/// `x` rounded to `digits` significant digits: the value printed in scientific notation to
+/// that many digits and read back (exact for every finite x, 1e-310 as 1e300, and 0.1 + noise
+/// becomes exactly 0.1; a scale factor `10^k` would overflow below about 1e-295).
 pub fn round_sig(x: f64, digits: i32) -> f64 {
     if x == 0.0 || !x.is_finite() {
         return x;
     }
-    let scale = 10f64.powi(digits - 1 - x.abs().log10().floor() as i32);
-    let r = (x * scale).round() / scale;
-    // Parse the printed value so that 0.1 + noise becomes exactly 0.1.
-    format!("{r:.*e}", (digits - 1).max(0) as usize)
+    // (f64::MAX to 3 digits, 1.80e308, reads as infinity: such an x is kept.)
+    format!("{x:.*e}", (digits - 1).max(0) as usize)
         .parse()
-        .unwrap_or(r)
+        .ok()
+        .filter(|r: &f64| r.is_finite())
+        .unwrap_or(x)
 }
 
 fn add_bushing(file: &mut ModelFile, at: [f64; 2], pick: f64) -> Result<(), String> {

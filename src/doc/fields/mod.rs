@@ -354,17 +354,35 @@ pub(crate) fn set_coordinate(
     *p = Some(q);
 }
 
-/// Reads a number as a student may type it: spaces around it are ignored, and a decimal comma
-/// is accepted when there is no point (`1,5` is 1.5).
+/// Reads a number as a student may type it: spaces around it are ignored, a minus sign `−`
+/// is a minus, and a decimal comma is accepted when there is no point (`1,5` is 1.5) — but not
+/// where it reads as a thousands separator (`1,000`, `12,500`), which is refused rather than
+/// taken as 1 or 12.5.
 pub fn parse_number(text: &str) -> Result<f64, String> {
     let t = text.trim();
     if t.is_empty() {
         return Err("enter a number".to_owned());
     }
-    let normalised = if t.contains(',') && !t.contains('.') {
-        t.replacen(',', ".", 1)
+    let t_minus = t.replace('−', "-");
+    if let Some((whole, fraction)) = t_minus.split_once(',') {
+        let digits = whole.trim_start_matches(['+', '-']);
+        if !t.contains('.')
+            && fraction.len() == 3
+            && fraction.bytes().all(|b| b.is_ascii_digit())
+            && (1..=3).contains(&digits.len())
+            && digits.bytes().all(|b| b.is_ascii_digit())
+            && !digits.starts_with('0')
+        {
+            return Err(format!(
+                "\"{t}\": write a thousand without a separator (1000), and a decimal with a point \
+                 (1.5)"
+            ));
+        }
+    }
+    let normalised = if t_minus.contains(',') && !t_minus.contains('.') {
+        t_minus.replacen(',', ".", 1)
     } else {
-        t.to_owned()
+        t_minus
     };
     // Rust reads "nan", "inf" and "infinity" as numbers; a student's field does not.
     let lower = normalised
@@ -381,37 +399,47 @@ pub fn parse_number(text: &str) -> Result<f64, String> {
 }
 
 /// Reads a typed value that may be relative to `current`: a plain number, or `×1.2`, `x1.2`,
-/// `*1.2`, `/2`, `÷2`, `+20 %`, `-10%` (also with a minus sign `−`).
+/// `*1.2`, `/2`, `÷2`, `+20 %`, `-10%` (also with a minus sign `−`). A relative value is
+/// rounded to 12 significant digits, so that ×1.2 of 12 is 14.4, not 14.399999999999999.
 pub fn parse_value(text: &str, current: f64) -> Result<f64, String> {
     let t = text.trim();
-    let finite = |v: f64| {
-        if v.is_finite() {
-            Ok(v)
-        } else {
+    let relative = |v: f64| {
+        if !v.is_finite() {
             Err(format!("\"{t}\" gives a value that is too large"))
+        } else if current == 0.0 {
+            Err(format!(
+                "\"{t}\" changes the value by a factor, and it is 0: type the number itself"
+            ))
+        } else {
+            Ok(crate::doc::edit::round_sig(v, 12))
         }
+    };
+    // The factor of a relative value, with the whole of what was typed in its message.
+    let factor = |rest: &str| {
+        parse_number(rest)
+            .map_err(|_| format!("\"{t}\" is not a number, nor a change such as ×1.2, /2 or +20 %"))
     };
     let mut chars = t.chars();
     let first = chars.next();
     let rest: &str = chars.as_str();
     match first {
         Some('×' | '*' | 'x' | 'X') if !rest.trim().is_empty() => {
-            return finite(current * parse_number(rest)?);
+            return relative(current * factor(rest)?);
         }
         Some('/' | '÷') if !rest.trim().is_empty() => {
-            let d = parse_number(rest)?;
+            let d = factor(rest)?;
             if d == 0.0 {
                 return Err(format!("\"{t}\" divides by zero"));
             }
-            return finite(current / d);
+            return relative(current / d);
         }
         _ => {}
     }
     if let Some(body) = t.strip_suffix('%') {
         let body = body.trim().replace('−', "-");
         if body.starts_with('+') || body.starts_with('-') {
-            let percent = parse_number(&body)?;
-            return finite(current * (1.0 + percent / 100.0));
+            let percent = factor(&body)?;
+            return relative(current * (1.0 + percent / 100.0));
         }
         return Err(format!(
             "\"{t}\": write a change in percent with its sign, e.g. +20 % or -10 %"

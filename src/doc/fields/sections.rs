@@ -90,7 +90,8 @@ pub(crate) const ANALYSIS_FIELDS: &[Field<AnalysisFile>] = &[
         derived: never,
         access: Access::Number {
             get: |_, ctx| ctx.model.sweep.points as f64,
-            // A fraction or a negative count is refused by the check as out of range.
+            // A fraction or a negative count is u64::MAX, which the check refuses as no whole
+            // number from 2 to the most points.
             set: |a, v, _| {
                 a.points = Some(if v.fract() == 0.0 && (0.0..1e15).contains(&v) {
                     v as u64
