@@ -1309,3 +1309,28 @@ fn an_empty_model_file_round_trips() {
     let back: ModelFile = ModelFile::from_json(&text).unwrap();
     assert_eq!(back, file);
 }
+
+/// Models left for others are kept the most recent first, each once, at most five: switching
+/// from one edited model to another to a third keeps both edited ones (the second switch used
+/// to overwrite the first, silently).
+#[wasm_bindgen_test(unsupported = test)]
+fn models_left_for_others_are_kept_most_recent_first() {
+    let t = |s: &str| s.to_owned();
+    assert_eq!(autosave::with_left(Vec::new(), t("a")), vec![t("a")]);
+    assert_eq!(
+        autosave::with_left(vec![t("a")], t("b")),
+        vec![t("b"), t("a")]
+    );
+    // Leaving the same model again does not keep it twice.
+    assert_eq!(
+        autosave::with_left(vec![t("b"), t("a")], t("a")),
+        vec![t("a"), t("b")]
+    );
+    let five: Vec<String> = ["e", "d", "c", "b", "a"].map(t).to_vec();
+    let six = autosave::with_left(five, t("f"));
+    assert_eq!(six, ["f", "e", "d", "c", "b"].map(t).to_vec());
+    let keys = autosave::left_keys();
+    assert_eq!(keys.len(), autosave::LEFT_MODELS);
+    assert_eq!(keys[0], "damperlab.autosave.left");
+    assert_eq!(keys[4], "damperlab.autosave.left.5");
+}

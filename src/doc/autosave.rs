@@ -146,6 +146,36 @@ pub fn unreadable_notice(reason: &str, kept: &str, text: &str) -> Notice {
     }
 }
 
+/// How many edited models left for others are kept, the most recent first.
+pub const LEFT_MODELS: usize = 5;
+
+/// The keys of the models left for others: `KEY.left` (the most recent), `KEY.left.2`, …
+pub fn left_keys() -> Vec<String> {
+    (1..=LEFT_MODELS)
+        .map(|k| {
+            if k == 1 {
+                format!("{KEY}.left")
+            } else {
+                format!("{KEY}.left.{k}")
+            }
+        })
+        .collect()
+}
+
+/// The stored texts of the models left for others after leaving `text`: it first, then the
+/// others (the same text once), at most [`LEFT_MODELS`]. Switching from one edited model to
+/// another keeps both, so no edit is lost to the next switch (a sixth leaves the oldest).
+pub fn with_left(stored: Vec<String>, text: String) -> Vec<String> {
+    let mut list = vec![text];
+    for t in stored {
+        if !list.contains(&t) {
+            list.push(t);
+        }
+    }
+    list.truncate(LEFT_MODELS);
+    list
+}
+
 /// The first free key to keep an unreadable text under: `KEY.kept`, `KEY.kept.2`, …
 pub fn kept_key(taken: impl Fn(&str) -> bool) -> String {
     let first = format!("{KEY}.kept");

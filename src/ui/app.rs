@@ -410,6 +410,42 @@ pub fn App() -> Html {
         );
     }
 
+    // A save still waiting for its moment is made at once when the page is hidden or left
+    // (a reload, a closed tab, a phone switching apps), so that an edit made just before is
+    // not lost. `pagehide` and `visibilitychange` are the events a page still gets then.
+    {
+        let (latest, save_timer, autosave_on) =
+            (latest.clone(), save_timer.clone(), autosave_on.clone());
+        use_effect_with((), move |_| {
+            let flush = Closure::<dyn FnMut()>::new(move || {
+                let pending = save_timer.borrow_mut().take();
+                if let (Some((id, _)), Some(w)) = (pending, web_sys::window()) {
+                    w.clear_timeout_with_handle(id);
+                    if *autosave_on.borrow() && storage::save(&latest.borrow()).is_err() {
+                        *autosave_on.borrow_mut() = false;
+                    }
+                }
+            });
+            let window = web_sys::window();
+            let document = window.as_ref().and_then(|w| w.document());
+            let targets: Vec<(web_sys::EventTarget, &str)> = window
+                .map(|w| (w.into(), "pagehide"))
+                .into_iter()
+                .chain(document.map(|d| (d.into(), "visibilitychange")))
+                .collect();
+            for (target, event) in &targets {
+                let _ =
+                    target.add_event_listener_with_callback(event, flush.as_ref().unchecked_ref());
+            }
+            move || {
+                for (target, event) in &targets {
+                    let _ = target
+                        .remove_event_listener_with_callback(event, flush.as_ref().unchecked_ref());
+                }
+            }
+        });
+    }
+
     // Leaving an edited model for another: it is kept in this browser (the notice and the model
     // menu offer it back), before autosave stores the new one in its place.
     {
@@ -625,11 +661,18 @@ fn notice_view(n: &Notice, state: &StateHandle) -> Html {
                 (
                     "Back to it".to_owned(),
                     "notice-back-to-kept",
-                    Callback::from(move |_| match storage::parked() {
-                        Some((file, source)) => state.dispatch(Action::OpenStored { file, source }),
-                        None => state.dispatch(Action::Notify(Notice::error(
-                            "That model is no longer in this browser's storage.",
-                        ))),
+                    Callback::from(move |_| {
+                        match storage::kept_models(state.kept.as_deref())
+                            .into_iter()
+                            .next()
+                        {
+                            Some((file, source)) => {
+                                state.dispatch(Action::OpenStored { file, source })
+                            }
+                            None => state.dispatch(Action::Notify(Notice::error(
+                                "That model is no longer in this browser's storage.",
+                            ))),
+                        }
                     }),
                 )
             }

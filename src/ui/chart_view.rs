@@ -119,8 +119,14 @@ pub fn ChartView(props: &Props) -> Html {
             (data, *size, state.large_text),
             move |(data, size, large)| {
                 let (w, h, dpr) = *size;
-                if let (Some(canvas), Some(data)) =
-                    (canvas_ref.cast::<HtmlCanvasElement>(), data.as_ref())
+                let canvas = canvas_ref.cast::<HtmlCanvasElement>();
+                if let (Some(canvas), None) = (&canvas, data.as_ref()) {
+                    // Nothing to draw (a new model, one nothing drives): no curves, markers
+                    // or cursor of the model before are left behind.
+                    canvas.set_width(canvas.width());
+                    *geometry.borrow_mut() = None;
+                }
+                if let (Some(canvas), Some(data)) = (canvas, data.as_ref())
                     && w > 0.0
                     && h > 0.0
                 {

@@ -83,18 +83,25 @@ pub fn file_name(name: &str) -> String {
     format!("{}.json", if slug.is_empty() { "model" } else { &slug })
 }
 
-/// The model menu's value for the kept model (no built-in model's slug has a colon).
-const KEPT: &str = ":kept";
+/// The model menu's value for the kept models, followed by the index (no built-in model's slug
+/// has a colon).
+const KEPT: &str = ":kept:";
 
 #[component]
 pub fn Header() -> Html {
     let state = use_context::<StateHandle>().expect("state context");
     let entries = use_memo((), |_| menu());
-    // The edited model the student left for another, kept in this browser (read again when
+    // The edited models the student left for others, kept in this browser (read again when
     // the document changes).
-    let kept = use_memo(state.document, |_| {
-        super::storage::parked().map(|(f, _)| f.name.unwrap_or_else(|| "a model".to_owned()))
-    });
+    let kept = {
+        let latest = state.kept.clone();
+        use_memo(state.document, move |_| {
+            super::storage::kept_models(latest.as_deref())
+                .into_iter()
+                .map(|(f, _)| f.name.unwrap_or_else(|| "a model".to_owned()))
+                .collect::<Vec<_>>()
+        })
+    };
     let selected = match &state.source {
         Source::Builtin(slug) => slug.clone(),
         Source::File(_) | Source::New | Source::Link => String::new(),
@@ -105,8 +112,11 @@ pub fn Header() -> Html {
         Callback::from(move |e: Event| {
             let select: HtmlSelectElement = e.target_unchecked_into();
             let slug = select.value();
-            if slug == KEPT {
-                if let Some((file, source)) = super::storage::parked() {
+            if let Some(k) = slug.strip_prefix(KEPT) {
+                let kept = super::storage::kept_models(state.kept.as_deref());
+                if let Some((file, source)) =
+                    k.parse().ok().and_then(|k: usize| kept.into_iter().nth(k))
+                {
                     state.dispatch(Action::OpenStored { file, source });
                 }
             } else if !slug.is_empty() {
@@ -201,9 +211,9 @@ pub fn Header() -> Html {
                     { for entries.iter().map(|(slug, name)| html! {
                         <option value={*slug} selected={selected == *slug}>{ name.clone() }</option>
                     }) }
-                    if let Some(name) = kept.as_ref() {
-                        <option value={KEPT}>{ format!("Your kept model: {name}") }</option>
-                    }
+                    { for kept.iter().enumerate().map(|(k, name)| html! {
+                        <option value={format!("{KEPT}{k}")}>{ format!("Your kept model: {name}") }</option>
+                    }) }
                 </select>
                 <button type="button" class="button" id="new-model" onclick={new_model}
                     title="Start from nothing but ground (undo brings the current model back)">{ "New model" }</button>

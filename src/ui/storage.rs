@@ -94,20 +94,42 @@ fn read(key: &str) -> Option<(Box<crate::model::ModelFile>, crate::doc::Source)>
     }
 }
 
-/// Where the edited model the student left for another is kept.
-pub const PARKED_KEY: &str = "damperlab.autosave.left";
-
-/// Keeps the document the student is leaving for another model (silently when the storage
-/// refuses: undo still brings it back in this visit).
+/// Keeps the document the student is leaving for another model, with the ones left before
+/// ([`autosave::with_left`]; silently when the storage refuses: undo still brings it back in
+/// this visit).
 pub fn park(file: &crate::model::ModelFile, source: &crate::doc::Source) {
-    if let Ok(s) = storage() {
-        let _ = s.set_item(PARKED_KEY, &autosave::encode(file, source));
+    let Ok(s) = storage() else { return };
+    let keys = autosave::left_keys();
+    let stored: Vec<String> = keys
+        .iter()
+        .filter_map(|k| s.get_item(k).ok().flatten())
+        .collect();
+    let list = autosave::with_left(stored, autosave::encode(file, source));
+    for (k, key) in keys.iter().enumerate() {
+        let _ = match list.get(k) {
+            Some(text) => s.set_item(key, text),
+            None => s.remove_item(key),
+        };
     }
 }
 
-/// The model kept by [`park`], if there is a readable one.
-pub fn parked() -> Option<(Box<crate::model::ModelFile>, crate::doc::Source)> {
-    read(PARKED_KEY)
+/// The models kept for the student, the most recent first: `latest` (the one just left, which
+/// [`park`] may not have stored yet when the page draws) and the readable ones [`park`] kept.
+pub fn kept_models(
+    latest: Option<&(crate::model::ModelFile, crate::doc::Source)>,
+) -> Vec<(Box<crate::model::ModelFile>, crate::doc::Source)> {
+    let mut list: Vec<(Box<crate::model::ModelFile>, crate::doc::Source)> = latest
+        .map(|(f, s)| (Box::new(f.clone()), s.clone()))
+        .into_iter()
+        .collect();
+    for key in autosave::left_keys() {
+        if let Some(kept) = read(&key)
+            && !list.iter().any(|(f, s)| **f == *kept.0 && *s == kept.1)
+        {
+            list.push(kept);
+        }
+    }
+    list
 }
 
 /// The key of the large-text preference ("1" when on).

@@ -164,11 +164,15 @@ pub fn ModelView(props: &Props) -> Html {
         });
     }
 
-    // A chosen part's numbers come into view (on a phone they sit under the model).
+    // A part chosen by a click or a tap has its numbers come into view (on a phone they sit
+    // under the model). Not one chosen by starting to drag it: scrolling the page under a
+    // finger that is dragging moves the part by the scroll (0.9 m on a phone), and after the
+    // drag the student is looking at the model, not at its numbers.
     {
-        let inspector_ref = inspector_ref.clone();
+        let (inspector_ref, interaction) = (inspector_ref.clone(), interaction.clone());
         use_effect_with(state.selection, move |selection| {
             if selection.is_some()
+                && !interaction.borrow().busy()
                 && let Some(el) = inspector_ref.cast::<web_sys::Element>()
                 && let Some(h) = web_sys::window()
                     .and_then(|w| w.inner_height().ok())
