@@ -504,3 +504,16 @@ fn numbers_in_messages_are_short_and_say_what_is_wrong() {
         "points must be a whole number ≥ 0, got the number 2.5",
     );
 }
+
+/// A refused end of the sweep is not compared with the other as its default.
+#[wasm_bindgen_test(unsupported = test)]
+fn a_refused_sweep_end_is_not_compared_as_its_default() {
+    let e = error(
+        &edited(r#""f_min_hz": 0.1"#, r#""f_min_hz": -1"#)
+            .replace(r#""f_max_hz": 10.0"#, r#""f_max_hz": 0.05"#),
+    );
+    assert!(e.contains("f_min_hz must be ≥ 0, got -1"), "{e}");
+    assert!(!e.contains("must be above"), "{e}");
+    let e = error(&edited(r#""f_max_hz": 10.0"#, r#""f_max_hz": 1e13"#));
+    assert!(!e.contains("must be above"), "{e}");
+}

@@ -2,8 +2,6 @@
 //! reference resolved to an index. It can only be made by [`Model::check`], so a `Model` that
 //! exists is physically meaningful: positive masses, existing bodies, finite numbers.
 
-use std::collections::HashSet;
-
 use nalgebra::Complex;
 
 use super::error::{Collection, Issues, Location, ModelError};
@@ -318,7 +316,8 @@ impl Checker<'_> {
         }
     }
 
-    fn id(&mut self, location: &Location, id: &str, seen: &HashSet<&str>, what: &str) {
+    /// Checks an element's id; `repeated` says whether an earlier element of its list has it.
+    fn id(&mut self, location: &Location, id: &str, repeated: bool, what: &str) {
         let bad_char = id.chars().find(|c| invisible(*c) || "@:,.\"".contains(*c));
         if id.trim().is_empty() {
             self.fail(
@@ -348,7 +347,7 @@ impl Checker<'_> {
                     quoted_char(c)
                 ),
             );
-        } else if seen.contains(&id) {
+        } else if repeated {
             self.fail(
                 location,
                 "id",
@@ -413,11 +412,10 @@ impl Checker<'_> {
         }
 
         let mut bodies = Vec::with_capacity(file.bodies.len());
-        let mut seen = HashSet::new();
+        let repeated = repeats(file.bodies.iter().map(|b| b.id.as_str()));
         for (i, b) in file.bodies.iter().enumerate() {
             let location = Location::element(Collection::Bodies, i, Some(&b.id));
-            self.id(&location, &b.id, &seen, "body");
-            seen.insert(b.id.as_str());
+            self.id(&location, &b.id, repeated[i], "body");
             if b.id == GROUND {
                 self.fail(
                     &location,
@@ -454,11 +452,10 @@ impl Checker<'_> {
         };
 
         let mut loads = Vec::with_capacity(file.loads.len());
-        let mut seen = HashSet::new();
+        let repeated = repeats(file.loads.iter().map(|l| l.id.as_str()));
         for (i, l) in file.loads.iter().enumerate() {
             let location = Location::element(Collection::Loads, i, Some(&l.id));
-            self.id(&location, &l.id, &seen, "load");
-            seen.insert(l.id.as_str());
+            self.id(&location, &l.id, repeated[i], "load");
             if let Some(load) = self.load(&location, l, &bodies) {
                 loads.push(load);
             }
@@ -596,11 +593,10 @@ impl Checker<'_> {
     ) -> Vec<Link> {
         let views: Vec<LinkView> = views.collect();
         let mut links = Vec::with_capacity(views.len());
-        let mut seen = HashSet::new();
+        let repeated = repeats(views.iter().map(|v| v.id));
         for (i, v) in views.iter().enumerate() {
             let location = Location::element(collection, i, Some(v.id));
-            self.id(&location, v.id, &seen, what);
-            seen.insert(v.id);
+            self.id(&location, v.id, repeated[i], what);
             if let Some(link) = self.link(&location, v, what) {
                 links.push(link);
             }
@@ -876,15 +872,21 @@ impl Checker<'_> {
         };
         let loc = Location::section("analysis");
         let mut sweep = DEFAULT_SWEEP;
+        // The two ends are compared only when both are valid: a refused one is not replaced by
+        // its default in a second message ("f_max_hz (0.05 Hz) must be above f_min_hz (0.1 Hz)"
+        // for an f_min_hz of −1 the file never had as 0.1).
+        let mut ends_valid = true;
         if let Some(f) = a.f_min_hz {
-            sweep.f_min_hz = self
-                .non_negative(&loc, "f_min_hz", f, "Hz")
-                .unwrap_or(sweep.f_min_hz);
+            match self.non_negative(&loc, "f_min_hz", f, "Hz") {
+                Some(f) => sweep.f_min_hz = f,
+                None => ends_valid = false,
+            }
         }
         if let Some(f) = a.f_max_hz {
-            sweep.f_max_hz = self
-                .positive(&loc, "f_max_hz", f, "Hz")
-                .unwrap_or(sweep.f_max_hz);
+            match self.positive(&loc, "f_max_hz", f, "Hz") {
+                Some(f) => sweep.f_max_hz = f,
+                None => ends_valid = false,
+            }
         }
         if let Some(s) = a.spacing {
             sweep.spacing = s;
@@ -895,11 +897,12 @@ impl Checker<'_> {
                 "f_max_hz",
                 format!(
                     "f_max_hz must be at most {MAX_FREQUENCY_HZ:e} Hz, got {}",
-                    sweep.f_max_hz
+                    shown(sweep.f_max_hz)
                 ),
             );
+            ends_valid = false;
         }
-        if sweep.f_max_hz <= sweep.f_min_hz {
+        if ends_valid && sweep.f_max_hz <= sweep.f_min_hz {
             self.fail(
                 &loc,
                 "f_max_hz",
@@ -1062,6 +1065,36 @@ pub(crate) fn quoted_char(c: char) -> String {
     }
 }
 
+/// For each id of a list, whether an earlier one is the same: by sorting on a hash of the id
+/// (the crate's one sort, see [`crate::sort`]) and comparing within each run of equal hashes,
+/// so that 5000 springs take n log n comparisons, not n².
+fn repeats<'a>(ids: impl Iterator<Item = &'a str>) -> Vec<bool> {
+    let ids: Vec<&str> = ids.collect();
+    // FNV-1a: equal ids have equal keys; unequal ones that collide are told apart below.
+    let key = |id: &str| {
+        id.bytes().fold(0xcbf2_9ce4_8422_2325u64, |h, b| {
+            (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3)
+        }) as f64
+    };
+    let keys: Vec<f64> = ids.iter().map(|id| key(id)).collect();
+    let order = crate::sort::ascending(&keys);
+    let mut repeated = vec![false; ids.len()];
+    let mut start = 0;
+    while start < order.len() {
+        let mut end = start + 1;
+        while end < order.len() && keys[order[end]] == keys[order[start]] {
+            end += 1;
+        }
+        // Within a run the indices ascend (the sort is stable): each is compared with those
+        // before it.
+        for a in start + 1..end {
+            repeated[order[a]] = (start..a).any(|b| ids[order[b]] == ids[order[a]]);
+        }
+        start = end;
+    }
+    repeated
+}
+
 /// A value as a message shows it: as typed when it is short (`-1`, `0.25`), in scientific
 /// notation when Rust's own writing would spell out hundreds of digits (`1e308`, `1e-30`).
 pub(crate) fn shown(v: f64) -> String {
@@ -1089,4 +1122,21 @@ pub(crate) fn invisible(c: char) -> bool {
         || ('\u{202A}'..='\u{202E}').contains(&c)
         || ('\u{2060}'..='\u{2064}').contains(&c)
         || ('\u{2066}'..='\u{2069}').contains(&c)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::repeats;
+
+    /// The sort-based duplicate test agrees with comparing each id with every earlier one.
+    #[test]
+    fn repeats_match_the_quadratic_comparison() {
+        let mut ids: Vec<String> = (0..3000).map(|k| format!("b{}", k % 1777)).collect();
+        ids.extend(["", "a", "", "ä", "a\u{0308}", "ä"].map(str::to_owned));
+        let got = repeats(ids.iter().map(String::as_str));
+        for (i, id) in ids.iter().enumerate() {
+            assert_eq!(got[i], ids[..i].contains(id), "{i}: {id:?}");
+        }
+        assert_eq!(got.iter().filter(|r| **r).count(), 3000 - 1777 + 2);
+    }
 }
