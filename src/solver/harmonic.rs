@@ -254,6 +254,14 @@ impl<'a> Harmonic<'a> {
             .map(|w| asm.alpha + asm.beta * w * w)
             .collect();
         let DashpotModes { v, g, coupled } = DashpotModes::new(asm, modes);
+        // Without the direct solve (the page's build, feature `direct-solve` off: the page never
+        // asks for it) the direct route is the modal one.
+        #[cfg(not(feature = "direct-solve"))]
+        let method = if method == Method::Direct {
+            Method::Modal
+        } else {
+            method
+        };
         // Woodbury costs about r² n per frequency, an LU of the modal system n³/3.
         let dense = method != Method::Direct && 3 * g.len() * g.len() > n * n;
         let method = match method {
@@ -280,6 +288,7 @@ impl<'a> Harmonic<'a> {
 
     /// The response of every DOF to the generalized force `f` at angular frequency `omega`.
     pub fn solve(&self, omega: f64, f: &DVector<C64>) -> Solution {
+        #[cfg(feature = "direct-solve")]
         if self.method == Method::Direct {
             return self.direct(omega, f);
         }
@@ -609,6 +618,7 @@ impl<'a> Harmonic<'a> {
     /// pole (see [`Harmonic::null_motions`]) taken out: their load removed, X kept
     /// M-orthogonal to them (the regularised `Z + s (MY)(MY)ᵀ` is solved), and each one that
     /// the load excites reported.
+    #[cfg(feature = "direct-solve")]
     fn direct(&self, omega: f64, f: &DVector<C64>) -> Solution {
         let n = self.asm.len();
         let w2 = omega * omega;
