@@ -1334,3 +1334,34 @@ fn models_left_for_others_are_kept_most_recent_first() {
     assert_eq!(keys[0], "damperlab.autosave.left");
     assert_eq!(keys[4], "damperlab.autosave.left.5");
 }
+
+/// One bushing under a block leaves one motion free (a turn about it): the advice says the
+/// block is held but not in every direction, with one 0 Hz mode, instead of "nothing holds it".
+#[wasm_bindgen_test(unsupported = test)]
+fn a_block_on_one_bushing_is_said_to_be_partly_held() {
+    let m = damperlab::model::Model::from_json(
+        r#"{"format": "damperlab-model", "version": 1,
+            "bodies": [{"id": "body1", "mass": 4, "position": [0, 0], "shape": {"rect": [0.3, 0.2]}},
+                       {"id": "loose", "mass": 1, "position": [1, 0], "shape": {"circle": 0.1}}],
+            "springs": [{"id": "bushing1", "kind": "bushing", "from": "ground", "to": "body1", "at": [-0.15, -0.1], "kx": 1000, "ky": 1000}]}"#,
+    )
+    .unwrap()
+    .1;
+    let a = Analysis::new(&m).unwrap();
+    assert_eq!(a.modes.rigid_count(), 4);
+    let advice = damperlab::draw::advice::missing(&m, &a).unwrap();
+    assert!(
+        advice.starts_with("Nothing holds “loose” (x, y, rz) yet"),
+        "{advice}"
+    );
+    assert!(
+        advice.contains(
+            "“body1” is held, but not in every direction: one motion still deforms no spring"
+        ),
+        "{advice}"
+    );
+    assert!(
+        advice.contains("so that mode is at 0 Hz. Add another bushing or spring to hold it."),
+        "{advice}"
+    );
+}

@@ -125,7 +125,9 @@ pub fn free_motions(model: &Model, analysis: &Analysis) -> Vec<(String, Vec<&'st
     out
 }
 
-/// A sentence on what the model needs before it vibrates, or `None` when it is held.
+/// A sentence on what the model needs before it vibrates, or `None` when it is held: which
+/// bodies nothing holds at all, and which ones a spring holds but not in every direction (one
+/// bushing under a block leaves it free to turn about the bushing: one 0 Hz mode, not three).
 pub fn missing(model: &Model, analysis: &Analysis) -> Option<String> {
     if model.bodies.is_empty() {
         return Some(
@@ -136,16 +138,59 @@ pub fn missing(model: &Model, analysis: &Analysis) -> Option<String> {
     if free.is_empty() {
         return None;
     }
-    let list: Vec<String> = free
-        .iter()
-        .map(|(id, axes)| format!("“{id}” ({})", axes.join(", ")))
-        .collect();
-    let (first, _) = &free[0];
-    Some(format!(
-        "Nothing holds {} yet: {} free to move without deforming a spring, so those modes are at 0 Hz. Add a spring to ground (or a bushing under it) to hold “{first}”.",
-        list.join(" and "),
-        if free.len() == 1 { "it is" } else { "they are" },
-    ))
+    let linked = |id: &str| {
+        let Some(b) = model.body_index(id) else {
+            return false;
+        };
+        model
+            .springs
+            .iter()
+            .any(|l| l.from == End::Body(b) || l.to == End::Body(b))
+    };
+    let (loose, partly): (Vec<_>, Vec<_>) = free.iter().partition(|(id, _)| !linked(id));
+    let mut text = Vec::new();
+    if let Some((first, _)) = loose.first() {
+        let list: Vec<String> = loose
+            .iter()
+            .map(|(id, axes)| format!("“{id}” ({})", axes.join(", ")))
+            .collect();
+        text.push(format!(
+            "Nothing holds {} yet: {} free to move without deforming a spring, so those modes are at 0 Hz. Add a spring to ground (or a bushing under it) to hold “{first}”.",
+            list.join(" and "),
+            if loose.len() == 1 { "it is" } else { "they are" },
+        ));
+    }
+    if !partly.is_empty() {
+        // A body nothing touches is free in each of its DOFs, apart from the rest: the others'
+        // free motions are what is left.
+        let loose_dofs = analysis
+            .assembly
+            .dofs
+            .dofs
+            .iter()
+            .filter(|d| loose.iter().any(|(id, _)| model.bodies[d.body].id == *id))
+            .count();
+        let rigid = analysis
+            .modes
+            .rigid_count()
+            .saturating_sub(loose_dofs)
+            .max(1);
+        let list: Vec<String> = partly.iter().map(|(id, _)| format!("“{id}”")).collect();
+        let ways = if rigid == 1 {
+            "one motion".to_owned()
+        } else {
+            format!("{rigid} motions")
+        };
+        text.push(format!(
+            "{} {} held, but not in every direction: {ways} still deform{} no spring (a turn about a single bushing, a slide along a spring's free direction), so {} at 0 Hz. Add another bushing or spring to hold {}.",
+            list.join(" and "),
+            if partly.len() == 1 { "is" } else { "are" },
+            if rigid == 1 { "s" } else { "" },
+            if rigid == 1 { "that mode is" } else { "those modes are" },
+            if partly.len() == 1 { "it" } else { "them" },
+        ));
+    }
+    Some(text.join(" "))
 }
 
 /// Why a model's frequency response is zero at every frequency: it has bodies but no harmonic
