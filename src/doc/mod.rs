@@ -304,6 +304,8 @@ pub enum Action {
     ToggleOutput(usize),
     SetTool(Tool),
     SetToolOptions(ToolOptions),
+    /// A typed tool option that is not taken, and why (shown on the hint line).
+    RefuseToolOption(String),
     SetPresent(bool),
     /// The damper designer's settings (brought into range).
     SetDesigner(Designer),
@@ -640,7 +642,11 @@ impl AppState {
                 next.tool = if self.present { Tool::Select } else { tool };
                 next.status = None;
             }
-            Action::SetToolOptions(options) => next.tool_options = options,
+            Action::SetToolOptions(options) => {
+                next.tool_options = options;
+                next.status = None;
+            }
+            Action::RefuseToolOption(why) => next.status = Some(why),
             Action::SetPresent(on) => {
                 next.present = on;
                 if on {

@@ -110,11 +110,20 @@ fn ToolOptionsBar() -> Html {
             set(f, s.value());
         })
     };
-    let number = |f: fn(&mut ToolOptions, &str)| {
-        let set = set.clone();
+    // A typed option: taken, or refused with the reason on the hint line and the field put
+    // back to the value in use (`shown`), so that what it shows is what the tool does.
+    let number = |f: fn(&mut ToolOptions, &str) -> Result<(), String>, shown: String| {
+        let state = state.clone();
         Callback::from(move |e: Event| {
             let s: HtmlInputElement = e.target_unchecked_into();
-            set(f, s.value());
+            let mut o = state.tool_options;
+            match f(&mut o, &s.value()) {
+                Ok(()) => state.dispatch(Action::SetToolOptions(o)),
+                Err(why) => {
+                    s.set_value(&shown);
+                    state.dispatch(Action::RefuseToolOption(why));
+                }
+            }
         })
     };
     let flag = |k: usize| {
@@ -161,20 +170,31 @@ fn ToolOptionsBar() -> Html {
                 if plate {
                     <label>{ "density " }
                         <input type="text" inputmode="decimal" class="short" id="tool-density" value={format!("{density}")}
-                            onchange={number(|o, v| if let (MassFrom::Plate { thickness, .. }, Ok(d)) = (o.mass, parse_number(v)) && d > 0.0 {
-                                o.mass = MassFrom::Plate { density: d, thickness }
-                            })} aria-label="density (kg/m³)" />{ " kg/m³" }
+                            onchange={number(|o, v| {
+                                let d = positive("density", v)?;
+                                if let MassFrom::Plate { thickness, .. } = o.mass {
+                                    o.mass = MassFrom::Plate { density: d, thickness };
+                                }
+                                Ok(())
+                            }, format!("{density}"))} aria-label="density (kg/m³)" />{ " kg/m³" }
                     </label>
                     <label>{ "thickness " }
                         <input type="text" inputmode="decimal" class="short" id="tool-thickness" value={format!("{}", thickness * 1e3)}
-                            onchange={number(|o, v| if let (MassFrom::Plate { density, .. }, Ok(t)) = (o.mass, parse_number(v)) && t > 0.0 {
-                                o.mass = MassFrom::Plate { density, thickness: t * 1e-3 }
-                            })} aria-label="thickness (mm)" />{ " mm" }
+                            onchange={number(|o, v| {
+                                let t = positive("thickness", v)?;
+                                if let MassFrom::Plate { density, .. } = o.mass {
+                                    o.mass = MassFrom::Plate { density, thickness: t * 1e-3 };
+                                }
+                                Ok(())
+                            }, format!("{}", thickness * 1e3))} aria-label="thickness (mm)" />{ " mm" }
                     </label>
                 } else {
                     <label>{ "mass " }
                         <input type="text" inputmode="decimal" class="short" id="tool-mass" value={format!("{mass}")}
-                            onchange={number(|o, v| if let Ok(m) = parse_number(v) && m > 0.0 { o.mass = MassFrom::Given(m) })}
+                            onchange={number(|o, v| {
+                                o.mass = MassFrom::Given(positive("mass", v)?);
+                                Ok(())
+                            }, format!("{mass}"))}
                             aria-label="mass (kg)" />{ " kg" }
                     </label>
                 }
@@ -196,11 +216,23 @@ fn ToolOptionsBar() -> Html {
             }) }
             <label>{ "angle " }
                 <input type="text" inputmode="decimal" class="short" id="tool-guide-angle" value={format!("{}", options.guide_angle_deg)}
-                    onchange={number(|o, v| if let Ok(a) = parse_number(v) { o.guide_angle_deg = a })} aria-label="guide angle (°)" />{ "°" }
+                    onchange={number(|o, v| {
+                        o.guide_angle_deg = parse_number(v).map_err(|e| format!("guide angle: {e}"))?;
+                        Ok(())
+                    }, format!("{}", options.guide_angle_deg))} aria-label="guide angle (°)" />{ "°" }
             </label>
             </>
         },
         _ => html! {},
     };
     html! { <div class="tool-options" aria-label="Tool options">{ body }</div> }
+}
+
+/// A tool option that must be a number above 0, or why it is not (`what` names it).
+fn positive(what: &str, text: &str) -> Result<f64, String> {
+    match parse_number(text) {
+        Ok(v) if v > 0.0 => Ok(v),
+        Ok(_) => Err(format!("{what} must be more than 0, got {}", text.trim())),
+        Err(e) => Err(format!("{what}: {e}")),
+    }
 }
