@@ -161,7 +161,10 @@ fn motor_speeds_in_hz_or_rpm() {
     assert_eq!(parse_speed("360RPM"), Ok(6.0));
     assert_eq!(parse_speed("7,5 hz"), Ok(7.5));
     assert!(parse_speed("fast").unwrap_err().contains("not a number"));
-    assert!(parse_speed("-3 Hz").unwrap_err().contains("> 0"));
+    assert_eq!(
+        parse_speed("-3 Hz"),
+        Err("a frequency or speed must be more than 0, got -3".to_owned())
+    );
 }
 
 #[wasm_bindgen_test(unsupported = test)]

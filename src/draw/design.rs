@@ -138,7 +138,10 @@ pub fn parse_speed(text: &str) -> Result<f64, String> {
     };
     let v = crate::doc::fields::parse_number(number)?;
     if v <= 0.0 {
-        return Err(format!("the speed must be > 0, got {v}"));
+        return Err(format!(
+            "a frequency or speed must be more than 0, got {}",
+            number.trim()
+        ));
     }
     Ok(if per_minute { v / 60.0 } else { v })
 }
