@@ -411,10 +411,19 @@ fn engineering_format() {
     assert_eq!(emphasis(4e-4, 5.0), Emphasis::Small);
     assert_eq!(emphasis(6e-4, 5.0), Emphasis::Normal);
     assert_eq!(emphasis(1e-30, 0.0), Emphasis::Normal);
+    // Rounding (K's −6.1e-14 beside 1884) reads ≈0, greyed; a small value above rounding
+    // keeps its number, greyed.
     assert_eq!(
         cell(-6.1e-14, 1884.0),
         damperlab::draw::format::Cell {
-            text: "-61e-15".into(),
+            text: "≈0".into(),
+            emphasis: Emphasis::Small
+        }
+    );
+    assert_eq!(
+        cell(-6.1e-8, 1884.0),
+        damperlab::draw::format::Cell {
+            text: "-61e-9".into(),
             emphasis: Emphasis::Small
         }
     );

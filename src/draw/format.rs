@@ -139,14 +139,19 @@ pub struct Cell {
     pub emphasis: Emphasis,
 }
 
+/// A small value below this fraction of its reference is the rounding of a sum that is zero
+/// (K = AᵀGA where no spring joins two DOFs, cos 90° in A): shown as "≈0", not as a number a
+/// student would read as physics (−43.47e-15).
+pub const ROUNDING_RELATIVE: f64 = 1e-12;
+
 /// The cell for `x` read beside `reference`.
 pub fn cell(x: f64, reference: f64) -> Cell {
     let emphasis = emphasis(x, reference);
     Cell {
-        text: if emphasis == Emphasis::Zero {
-            String::new()
-        } else {
-            eng(x, 4)
+        text: match emphasis {
+            Emphasis::Zero => String::new(),
+            Emphasis::Small if x.abs() <= ROUNDING_RELATIVE * reference => "≈0".to_owned(),
+            _ => eng(x, 4),
         },
         emphasis,
     }

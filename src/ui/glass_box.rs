@@ -381,7 +381,7 @@ pub fn GlassBox(props: &Props) -> Html {
             "How the numbers come about: the paper's method step by step with this model's matrices, which spring holds each mode's energy (and so moves its frequency), and the response to a periodic load. Choose a view; choose it again to close it."
         }
         Some(View::Method) => {
-            "The matrices the solver builds and uses, step by step, as the paper describes them. Exact zeros are blank; values too small to matter beside their row and column are grey."
+            "The matrices the solver builds and uses, step by step, as the paper describes them. Exact zeros are blank; values too small to matter beside their row and column are grey, and rounding errors (below a millionth of a millionth of them) read ≈0."
         }
         Some(View::Energy) => {
             "Where each mode keeps its energy, and so which spring to change to move its frequency."
