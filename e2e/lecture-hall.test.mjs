@@ -168,6 +168,33 @@ async function swipe(page, [x0, y0], [x1, y1], steps = 12) {
   await cdp.detach();
 }
 
+test("from a peak, the next peak is the next resonance's, not the same one seen on another output", async () => {
+  const context = await browser({ width: 1280, height: 720 });
+  try {
+    const { page, errors } = await open(context, server.url);
+    // The block with its damper: two outputs, each with its own peak at each resonance a
+    // little apart from the other's (6.701 and 6.71 Hz).
+    await page.locator("#chart-canvas").focus();
+    await page.keyboard.press("Home");
+    const peaks = [];
+    for (let k = 0; k < 3; k++) {
+      const before = await cursorHz(page);
+      await page.keyboard.press("p");
+      await page.waitForFunction((b) => Number(document.querySelector("#chart-canvas").getAttribute("aria-valuenow")) !== b
+        || /No peak above/.test(document.querySelector("#chart-note").textContent), before);
+      if (/No peak above/.test(await page.locator("#chart-note").textContent())) break;
+      peaks.push(await cursorHz(page));
+    }
+    assert.ok(peaks.length >= 2, `peaks ${peaks}`);
+    for (let k = 1; k < peaks.length; k++) {
+      assert.ok(peaks[k] > 1.02 * peaks[k - 1], `the same resonance twice: ${peaks}`);
+    }
+    assert.deepEqual(errors, []);
+  } finally {
+    await context.close();
+  }
+});
+
 test("on a phone a vertical swipe over the chart scrolls the page, a sideways drag moves the cursor", async () => {
   const context = await browser({ width: 390, height: 844, scale: 2, touch: true });
   try {

@@ -219,15 +219,54 @@ pub fn ChartView(props: &Props) -> Html {
     };
     // The cursor to the nearest peak or notch of any shown output beyond it, refined on the
     // response itself so that the read-out is the peak's own value.
+    // Where the last jump to a peak put the cursor: from there, the next peak is another
+    // resonance's.
+    let landed = use_mut_ref(|| None::<f64>);
     let jump = {
         let (state, r, note) = (state.clone(), r.clone(), note.clone());
         let hidden = view.hidden.clone();
         Rc::new(move |up: bool, kind: Extreme| {
             let from = r.excitation_hz;
-            let found = (0..r.probes.len())
-                .filter(|k| !hidden.contains(k))
-                .filter_map(|k| r.jump(k, from, up, kind))
-                .min_by(|a, b| (a - from).abs().total_cmp(&(b - from).abs()));
+            let on_peak = *landed.borrow() == Some(from);
+            let nearest = |f: f64| {
+                (0..r.probes.len())
+                    .filter(|k| !hidden.contains(k))
+                    .filter_map(|k| r.jump(k, f, up, kind))
+                    .min_by(|a, b| (a - f).abs().total_cmp(&(b - f).abs()))
+            };
+            // Two outputs see one resonance's peak a little apart (6.701 and 6.71 Hz): from a
+            // peak, the next is the next resonance's, so one that the same mode makes, within
+            // its half-power half-width ζ f of the cursor, is passed over. (From anywhere else,
+            // a mode's frequency say, the nearest peak is the one to go to.)
+            let resonance = |f: f64| -> Option<(usize, f64)> {
+                let a = r.analysis.as_ref().as_ref().ok()?;
+                let damping = r.damping();
+                (0..a.modes.len())
+                    .filter(|&i| !a.modes.rigid[i])
+                    .map(|i| {
+                        let zeta = damping
+                            .and_then(|d| d.get(i).and_then(|m| m.ratio))
+                            .unwrap_or(0.0);
+                        (i, a.modes.frequency_hz(i), zeta)
+                    })
+                    .min_by(|x, y| (x.1 - f).abs().total_cmp(&(y.1 - f).abs()))
+                    .map(|(i, fi, zeta)| (i, zeta.max(1e-3) * fi))
+            };
+            let same = |f: f64| {
+                kind == Extreme::Peak
+                    && on_peak
+                    && resonance(from).is_some_and(|(i, width)| {
+                        (f - from).abs() <= width && resonance(f).is_some_and(|(j, _)| j == i)
+                    })
+            };
+            let mut found = nearest(from);
+            for _ in 0..r.probes.len() {
+                match found {
+                    Some(f) if same(f) => found = nearest(f),
+                    _ => break,
+                }
+            }
+            *landed.borrow_mut() = found.filter(|_| kind == Extreme::Peak);
             match found {
                 Some(f) => {
                     note.set(None);
