@@ -467,3 +467,97 @@ test("keys: tools, nudging the selection, and modifiers left to the browser", as
   const tenth = y + moved - (await model(page)).bodies[1].position[1];
   assert.ok(Math.abs(tenth - moved / 10) < 1e-9, `Shift nudges a tenth: ${tenth} vs ${moved}`);
 });
+
+test("on a phone, dragging a part by touch moves it with the finger and the page stays put", async () => {
+  const ctx = await browser({ width: 390, height: 844, touch: true });
+  try {
+    const { page, errors } = await open(ctx, server.url);
+    const original = await tableFrequencies(page);
+    await page.locator("#model-canvas").scrollIntoViewIfNeeded();
+    const scrolled = await page.evaluate(() => window.scrollY);
+    await touchDrag(page, [0.0, 0.0], [0.05, 0.0]);
+    await tableChanged(page, original);
+    const m = await model(page);
+    // Choosing the block by starting to drag it does not scroll its numbers into view: a
+    // scroll under the finger moved it by the scroll (0.9 m).
+    assert.equal(await page.evaluate(() => window.scrollY), scrolled, "the page scrolled during the drag");
+    // With the finger, to the grid (steps of 0.02 m at a phone's zoom): it ended at (0.06, −0.9).
+    assert.ok(Math.abs(m.bodies[0].position[0] - 0.05) <= 0.011 && Math.abs(m.bodies[0].position[1]) < 1e-9,
+      `moved to ${m.bodies[0].position}`);
+    await page.screenshot({ path: join(SHOTS, "14-touch-phone.png") });
+    assert.deepEqual(errors, []);
+  } finally {
+    await ctx.close();
+  }
+});
+
+test("an edit made just before a reload is not lost", async () => {
+  const { page } = await open(context, server.url);
+  await page.click("#part-body0");
+  await type(page, "field-body0-mass", "21");
+  await page.waitForFunction(() => JSON.parse(window.__damperlab.model()).bodies[0].mass === 21);
+  // Well within autosave's wait after an edit: the page saves as it is left.
+  await page.reload();
+  await page.waitForSelector("#modes-table tbody tr");
+  assert.equal((await model(page)).bodies[0].mass, 21);
+  await page.click("#notice-open-builtin");
+});
+
+test("leaving one edited model for another and then a third keeps both, by name", async () => {
+  const { page } = await open(context, server.url);
+  const edit = async (mass) => {
+    await page.click("#part-body0");
+    await type(page, "field-body0-mass", String(mass));
+    await page.waitForFunction((m) => JSON.parse(window.__damperlab.model()).bodies[0].mass === m, mass);
+  };
+  await page.selectOption("#model-select", "sdof");
+  await edit(111);
+  await page.selectOption("#model-select", "car-bounce-pitch");
+  await edit(1234);
+  await page.selectOption("#model-select", "five-body-chain");
+  await page.waitForFunction(() => JSON.parse(window.__damperlab.model()).bodies.length === 5);
+  const kept = await page.$$eval("#model-select option", (o) =>
+    o.filter((x) => x.value.startsWith(":kept:")).map((x) => [x.value, x.textContent]));
+  assert.equal(kept.length, 2, JSON.stringify(kept));
+  assert.equal(kept[0][1], "Your kept model: Car bounce and pitch (Rao)", JSON.stringify(kept));
+  assert.equal(kept[1][1], "Your kept model: Single degree of freedom", JSON.stringify(kept));
+  // Each opens the model it names, with its edit.
+  await page.selectOption("#model-select", kept[1][0]);
+  await page.waitForFunction(() => JSON.parse(window.__damperlab.model()).bodies[0].mass === 111);
+  await page.selectOption("#model-select", { label: "Your kept model: Car bounce and pitch (Rao)" });
+  await page.waitForFunction(() => JSON.parse(window.__damperlab.model()).bodies[0].mass === 1234);
+});
+
+test("a new model leaves nothing of the old one on the chart", async () => {
+  const { page } = await open(context, server.url);
+  await page.waitForFunction(() => window.__damperlab.charts > 0);
+  const inked = () => page.evaluate(() => {
+    const c = document.querySelector("#chart-canvas");
+    const d = c.getContext("2d").getImageData(0, 0, c.width, c.height).data;
+    let n = 0;
+    for (let k = 3; k < d.length; k += 4) if (d[k] !== 0) n++;
+    return n;
+  });
+  assert.ok((await inked()) > 1000, "the chart was drawn");
+  await page.click("#new-model");
+  await page.waitForFunction(() => JSON.parse(window.__damperlab.model()).bodies.length === 0);
+  await page.waitForTimeout(300);
+  assert.equal(await inked(), 0, "the old chart is still on the canvas");
+  await page.click("#undo");
+});
+
+test("the present lock is readable while the pointer is still on it", async () => {
+  const { page } = await open(context, server.url);
+  await page.click("#present");
+  await page.hover("#present");
+  const [bg, fg] = await page.$eval("#present", (b) => [getComputedStyle(b).backgroundColor, getComputedStyle(b).color]);
+  const rgb = (s) => s.match(/\d+/g).slice(0, 3).map(Number);
+  const lum = (c) => {
+    const [r, g, b] = rgb(c).map((v) => { v /= 255; return v <= 0.03928 ? v / 12.92 : ((v + 0.055) / 1.055) ** 2.4; });
+    return 0.2126 * r + 0.7152 * g + 0.0722 * b;
+  };
+  const [hi, lo] = [lum(bg), lum(fg)].sort((a, b) => b - a);
+  const contrast = (hi + 0.05) / (lo + 0.05);
+  assert.ok(contrast >= 4.5, `contrast ${contrast.toFixed(2)} (${fg} on ${bg})`);
+  await page.click("#present");
+});
