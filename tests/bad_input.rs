@@ -517,3 +517,45 @@ fn a_refused_sweep_end_is_not_compared_as_its_default() {
     let e = error(&edited(r#""f_max_hz": 10.0"#, r#""f_max_hz": 1e13"#));
     assert!(!e.contains("must be above"), "{e}");
 }
+
+/// A key written twice in one object is refused at its second place (serde_json keeps the last
+/// value without a word: `"mass": -5, "mass": 10` opened as 10 kg), however it is spelled;
+/// the same key in different objects is no repeat; an object of 100 000 keys is judged
+/// quickly.
+#[wasm_bindgen_test(unsupported = test)]
+fn a_key_given_twice_is_refused() {
+    rejects(
+        &edited(r#""mass": 10.0,"#, r#""mass": -5, "mass": 10.0,"#),
+        "line 7, column 33: \"mass\" is given twice in one object",
+    );
+    rejects(
+        &edited(r#""mass": 10.0,"#, r#""mass": 10.0, "m\u0061ss": 10.0,"#),
+        "\"mass\" is given twice in one object",
+    );
+    let top =
+        r#"{"format": "damperlab-model", "version": 1, "bodies": [], "name": "a", "name": "b"}"#;
+    rejects(top, "line 1, column 72: \"name\" is given twice");
+    // Every body has its own "id": no repeat. Nor is a string value that reads like a key.
+    let text = damperlab::catalog::get("paper-block-damper").unwrap().json;
+    assert!(Model::from_json(text).is_ok());
+    assert!(
+        Model::from_json(&edited(
+            r#""name": "#,
+            r#""name": "mass", "description2x": 0, "x": "#
+        ))
+        .is_err_and(|e| !e.to_string().contains("twice"))
+    );
+    let many: Vec<String> = (0..100_000).map(|k| format!(r#""k{k}": 0"#)).collect();
+    let wide = format!(
+        r#"{{"format": "damperlab-model", "version": 1, "bodies": [], "analysis": {{{}, "k7": 1}}}}"#,
+        many.join(",")
+    );
+    let started = std::time::Instant::now();
+    let e = error(&wide);
+    assert!(
+        e.contains("\"k7\" is given twice"),
+        "{}",
+        &e[..200.min(e.len())]
+    );
+    assert!(started.elapsed().as_secs_f64() < 5.0);
+}

@@ -392,6 +392,15 @@ fn links_to_bad_models_pass_the_same_gate_as_files() {
         "this link's model is not valid: bodies[0] (\"block\"): mass must be > 0, got -1",
     );
     refused(
+        "a key given twice",
+        &link_of_json(&value.to_string().replacen(
+            r#""mass":-1.0"#,
+            r#""mass":-1.0,"mass":10.0"#,
+            1,
+        )),
+        "this link's model is not valid: line 1, column",
+    );
+    refused(
         "a list instead of a model",
         &link_of_json("[1, 2, 3]"),
         "this link's model is not valid: a model must be a JSON object, got a list",

@@ -1068,7 +1068,7 @@ pub(crate) fn quoted_char(c: char) -> String {
 /// For each id of a list, whether an earlier one is the same: by sorting on a hash of the id
 /// (the crate's one sort, see [`crate::sort`]) and comparing within each run of equal hashes,
 /// so that 5000 springs take n log n comparisons, not n².
-fn repeats<'a>(ids: impl Iterator<Item = &'a str>) -> Vec<bool> {
+pub(crate) fn repeats<'a>(ids: impl Iterator<Item = &'a str>) -> Vec<bool> {
     let ids: Vec<&str> = ids.collect();
     // FNV-1a: equal ids have equal keys; unequal ones that collide are told apart below.
     let key = |id: &str| {

@@ -377,6 +377,9 @@ impl ModelFile {
             };
             ModelError::single(location, json_error_message(&e))
         })?;
+        if let Some(e) = duplicate_key(text.as_bytes()) {
+            return Err(e);
+        }
         ModelFile::from_value(&value)
     }
 
@@ -547,6 +550,73 @@ fn not_a_number(field: &str, value: &Value) -> String {
         ),
         other => format!("{field} must be a number, got {}", describe(other)),
     }
+}
+
+/// The first key written twice in one object of `json` (text serde_json has read as valid
+/// JSON), as a problem at its second place: serde_json keeps the last value without a word,
+/// so `"mass": -5, "mass": 10` would open as a valid 10 kg. Each object's keys are told apart
+/// by [`crate::model::check::repeats`] (sorted, not compared pairwise: an object of 100 000
+/// keys takes n log n).
+pub(crate) fn duplicate_key(json: &[u8]) -> Option<ModelError> {
+    // The keys of each open object with their positions; `None` for an open list.
+    let mut open: Vec<Option<Vec<(String, usize, usize)>>> = Vec::new();
+    let mut expect_key = false;
+    let (mut line, mut line_start) = (1, 0);
+    let mut i = 0;
+    while i < json.len() {
+        match json[i] {
+            b'{' => {
+                open.push(Some(Vec::new()));
+                expect_key = true;
+            }
+            b'[' => {
+                open.push(None);
+                expect_key = false;
+            }
+            b'}' | b']' => {
+                if let Some(Some(keys)) = open.pop() {
+                    let repeated = super::check::repeats(keys.iter().map(|k| k.0.as_str()));
+                    if let Some(k) = repeated.iter().position(|r| *r) {
+                        let (key, line, column) = &keys[k];
+                        let shown = compact(&Value::String(key.clone()));
+                        return Some(ModelError::single(
+                            Location {
+                                line_column: Some((*line, *column)),
+                                ..Location::default()
+                            },
+                            format!(
+                                "{shown} is given twice in one object: only one value can count, so say which"
+                            ),
+                        ));
+                    }
+                }
+                expect_key = false;
+            }
+            b',' => expect_key = matches!(open.last(), Some(Some(_))),
+            b':' => expect_key = false,
+            b'\n' => {
+                line += 1;
+                line_start = i + 1;
+            }
+            b'"' => {
+                let start = i;
+                i += 1;
+                while i < json.len() && json[i] != b'"' {
+                    // An escape takes the next byte with it (`\"`, `\\`).
+                    i += if json[i] == b'\\' { 2 } else { 1 };
+                }
+                if expect_key && let Some(Some(keys)) = open.last_mut() {
+                    let raw = &json[start..(i + 1).min(json.len())];
+                    // Escapes (`"m\u0061ss"` is "mass") are read as JSON reads them.
+                    let key: String = serde_json::from_slice(raw).unwrap_or_default();
+                    keys.push((key, line, start - line_start + 1));
+                }
+            }
+            _ => {}
+        }
+        i += 1;
+    }
+    None
 }
 
 /// A number as written in the file, or in scientific notation (or cut) when it is written

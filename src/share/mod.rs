@@ -387,6 +387,9 @@ fn open_data(version: &str, data: &str) -> Result<LinkModel, ShareError> {
             strip_position(&e)
         ))
     })?;
+    if let Some(e) = crate::model::file::duplicate_key(&json) {
+        return Err(ShareError::Invalid(e));
+    }
     // A model format from a newer DamperLab is said as such, before the reader refuses it.
     if let Some(v) = value.get("version").and_then(serde_json::Value::as_u64)
         && v > crate::model::file::VERSION
