@@ -233,6 +233,15 @@ fn fragments_without_a_model_flags_and_unknown_keys() {
     let full = share::full_link(&file, &LinkView::default());
     let padding = "=".repeat((4 - (full.len() - 4) % 4) % 4);
     assert_identical(&carried(&format!("{full}{padding}")).file, &file);
+    // Percent-encoded by a chat or mail program, a link still opens what it carries.
+    let link = decode("#example%3Dsdof&mode%3D2").unwrap();
+    assert_eq!(link.model.unwrap().example, Some("sdof"));
+    assert_eq!(link.view.mode, 2);
+    let encoded = full.replacen("#m1.", "#m1%2E", 1);
+    assert_identical(&carried(&encoded).file, &file);
+    // A lone or non-ASCII escape is kept as written (and read as what it is).
+    assert!(decode("#flag%&embed").unwrap().embed);
+    assert!(decode("#%E2%80&embed").unwrap().embed);
 }
 
 /// The payload part of a full link (after `#m1.`, before any `&`).

@@ -291,7 +291,14 @@ pub fn decode(fragment: &str) -> Result<Link, ShareError> {
         embed: false,
     };
     let mut carried: Option<Carried> = None;
-    for part in fragment.split('&').filter(|p| !p.is_empty()) {
+    // A chat or mail program may percent-encode the link (`example%3Dsdof`, `m1%2E…`): each
+    // part is read as it was written. (The model's data, URL-safe base64, has no `%`.)
+    let parts: Vec<std::borrow::Cow<str>> = fragment
+        .split('&')
+        .filter(|p| !p.is_empty())
+        .map(percent_decoded)
+        .collect();
+    for part in parts.iter().map(|p| p.as_ref()) {
         let next = if let Some((version, data)) = model_head(part) {
             Some(Carried::Data(version, data))
         } else if let Some((key, value)) = part.split_once('=') {
@@ -320,6 +327,35 @@ pub fn decode(fragment: &str) -> Result<Link, ShareError> {
         Some(Carried::Data(version, data)) => Some(open_data(version, data)?),
     };
     Ok(link)
+}
+
+/// `part` with its `%XX` escapes of ASCII characters decoded (others are kept as written).
+fn percent_decoded(part: &str) -> std::borrow::Cow<'_, str> {
+    if !part.contains('%') {
+        return part.into();
+    }
+    let bytes = part.as_bytes();
+    let mut out = String::with_capacity(part.len());
+    let mut i = 0;
+    while i < bytes.len() {
+        let hex = |b: u8| (b as char).to_digit(16);
+        if bytes[i] == b'%'
+            && let (Some(h), Some(l)) = (
+                bytes.get(i + 1).copied().and_then(hex),
+                bytes.get(i + 2).copied().and_then(hex),
+            )
+            && h < 8
+        {
+            out.push(char::from((h * 16 + l) as u8));
+            i += 3;
+        } else {
+            // Whole characters: `part` is text, and a byte of a longer one is copied with it.
+            let c = part[i..].chars().next().unwrap_or('\u{FFFD}');
+            out.push(c);
+            i += c.len_utf8().max(1);
+        }
+    }
+    out.into()
 }
 
 enum Carried<'a> {
