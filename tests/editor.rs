@@ -789,6 +789,21 @@ fn autosave_round_trips_and_keeps_what_it_cannot_read() {
     // An unchanged built-in model restores without a word.
     let plain = AppState::initial();
     assert!(autosave::restored_notice(&plain.file, &plain.source).is_none());
+    // A built-in model this DamperLab does not have: the document comes back as the
+    // student's own, with no offer to open a built-in model that is not there.
+    let unknown = text.replacen(
+        r#""builtin":"paper-block-damper""#,
+        r#""builtin":"paper-block-with-two-dampers""#,
+        1,
+    );
+    assert_ne!(unknown, text, "the record names its built-in model");
+    match autosave::decode(&unknown) {
+        Stored::Document { file, source } => {
+            assert_eq!(*file, *s.file);
+            assert_eq!(source, damperlab::doc::Source::New);
+        }
+        other => panic!("{other:?}"),
+    }
     for (text, reason) in [
         ("{ not json".to_owned(), "not valid JSON"),
         (

@@ -87,7 +87,11 @@ pub fn decode(text: &str) -> Stored {
     }
     let source = match value.get("source") {
         Some(Value::Object(m)) => match (m.get("builtin"), m.get("file")) {
-            (Some(Value::String(s)), _) => Source::Builtin(s.clone()),
+            // A built-in model this DamperLab does not have (a newer one's, or an edited
+            // record): the document is kept, as a model of the student's own.
+            (Some(Value::String(s)), _) if crate::catalog::get(s).is_some() => {
+                Source::Builtin(s.clone())
+            }
             (_, Some(Value::String(s))) => Source::File(s.clone()),
             _ => Source::New,
         },
