@@ -369,6 +369,13 @@ fn numbers_as_typed() {
     // A relative value is rounded to 12 significant digits: no floating-point noise shown.
     assert_eq!(parse_value("×1.2", 12.0), Ok(14.4));
     assert_eq!(parse_value("+20 %", 17.28), Ok(20.736));
+    // A value not set yet (the opening excitation) has nothing to change.
+    assert!(
+        parse_value("×2", f64::NAN)
+            .unwrap_err()
+            .contains("there is none yet")
+    );
+    assert_eq!(parse_value("4.5", f64::NAN), Ok(4.5));
     // A factor of 0 stays 0: said, not silently kept.
     assert!(
         parse_value("+20 %", 0.0)

@@ -404,7 +404,11 @@ pub fn parse_number(text: &str) -> Result<f64, String> {
 pub fn parse_value(text: &str, current: f64) -> Result<f64, String> {
     let t = text.trim();
     let relative = |v: f64| {
-        if !v.is_finite() {
+        if !current.is_finite() {
+            Err(format!(
+                "\"{t}\" changes a value, and there is none yet: type the number itself"
+            ))
+        } else if !v.is_finite() {
             Err(format!("\"{t}\" gives a value that is too large"))
         } else if current == 0.0 {
             Err(format!(

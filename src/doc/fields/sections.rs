@@ -108,10 +108,9 @@ pub(crate) const ANALYSIS_FIELDS: &[Field<AnalysisFile>] = &[
         applies: always,
         derived: |a| a.excitation_hz.is_none(),
         access: Access::Number {
-            get: |a, ctx| {
-                a.excitation_hz
-                    .unwrap_or(0.5 * (ctx.model.sweep.f_min_hz + ctx.model.sweep.f_max_hz))
-            },
+            // Not set, it has no value here ("—"): the page opens on the first natural
+            // frequency, which the note says (the middle of the range it showed was neither).
+            get: |a, _| a.excitation_hz.unwrap_or(f64::NAN),
             set: |a, v, _| a.excitation_hz = Some(v),
         },
     },
