@@ -543,6 +543,9 @@ test("a new model leaves nothing of the old one on the chart", async () => {
   await page.waitForFunction(() => JSON.parse(window.__damperlab.model()).bodies.length === 0);
   await page.waitForTimeout(300);
   assert.equal(await inked(), 0, "the old chart is still on the canvas");
+  // Nor a run-up read-out or an output form for parts the model does not have yet.
+  assert.match(await page.locator("#sweep-undriven").textContent(), /Nothing to run up yet: the model is empty/);
+  assert.equal(await page.locator("form.add-output").count(), 0);
   await page.click("#undo");
 });
 

@@ -578,6 +578,10 @@ fn AddOutput() -> Html {
     let point = use_state(String::new);
     let message = use_state(|| None::<String>);
     let file = &state.file;
+    // Nothing to put an output on yet (a new model): no form with an empty menu.
+    if file.bodies.is_empty() {
+        return html! {};
+    }
     let chosen = file
         .bodies
         .iter()

@@ -192,7 +192,7 @@ pub fn Header() -> Html {
     let source = match &state.source {
         Source::Builtin(_) => String::new(),
         Source::File(name) => format!("from {name}"),
-        Source::New => "made here".to_owned(),
+        Source::New => "made in this page".to_owned(),
         Source::Link => "from a shared link".to_owned(),
     };
     let large_text = super::send(&state, Action::SetLargeText(!state.large_text));

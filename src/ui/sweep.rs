@@ -368,7 +368,9 @@ pub fn SweepPanel(props: &Props) -> Html {
     let stale = shown.is_some() && fresh.is_none();
     // Nothing to sweep or integrate without a load (the chart says what to add).
     let undriven = crate::draw::advice::undriven(&r.model);
-    let idle = analysis.is_none() || undriven.is_some();
+    // An empty model (a new one) has nothing to run up: no read-out of outputs it lacks.
+    let empty = r.model.bodies.is_empty();
+    let idle = analysis.is_none() || undriven.is_some() || empty;
     // The device's motors (unbalances, whose force grows with the speed squared) run up in
     // speed; a model driven by forces alone is swept in frequency.
     let motors = r.model.loads.iter().any(|l| {
@@ -405,7 +407,11 @@ pub fn SweepPanel(props: &Props) -> Html {
             if let Some(why) = undriven {
                 <p class="small muted" id="sweep-undriven">{ why.runup() }</p>
             }
-            { readout }
+            if empty {
+                <p class="small muted" id="sweep-undriven">{ "Nothing to run up yet: the model is empty." }</p>
+            } else {
+                { readout }
+            }
             <div class="button-row">
                 <button type="button" class="button" id="runup-run" onclick={run} disabled={idle}>{ "Integrate this run-up in time" }</button>
                 <span class="small" id="runup-status" role="status">{ (*status).clone() }</span>
