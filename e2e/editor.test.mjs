@@ -412,6 +412,8 @@ test("deleting a body says what goes with it; undo restores all of it", async ()
   await page.waitForSelector("#confirm-delete");
   assert.match(await page.locator("#confirm-delete").textContent(), /Delete body “block” and the springs “left”, “right” and “damper-spring”, the load “motors” and the output “frame \(block top\)” attached to it\?/);
   await page.screenshot({ path: join(SHOTS, "16-confirm-delete.png") });
+  // The question has the focus, on its safe answer.
+  await page.waitForFunction(() => document.activeElement && document.activeElement.id === "confirm-delete-no");
   await page.click("#confirm-delete-yes");
   await page.waitForFunction(() => JSON.parse(window.__damperlab.model()).bodies.length === 1);
   assert.equal((await model(page)).springs, undefined, "no spring is left dangling");

@@ -535,6 +535,13 @@ pub fn App() -> Html {
         });
     }
 
+    // The question before a delete takes the focus, on its safe answer (Cancel), so that a
+    // keyboard or a screen reader is where the question is.
+    use_effect_with(state.pending_delete.is_some(), |asking| {
+        if *asking {
+            super::focus_soon("#confirm-delete-no");
+        }
+    });
     let notice = state.notice.clone().map(|n| notice_view(&n, &state));
     let confirm = state.pending_delete.clone().map(|p| {
         let yes = super::send(&state, Action::ConfirmDelete);
