@@ -413,13 +413,17 @@ fn a_soft_mount_beside_a_stiff_joint_keeps_its_response_at_the_peak() {
                     .iter()
                     .map(|s| s * w1 / TAU)
                     .collect();
+                // The closed form at f Hz.
+                let exact = |f: f64| {
+                    let w = f * TAU;
+                    let kt = C64::new(kb, w * cb);
+                    let sensor = kt * (-w * w * m2) / (kt - w * w * m2);
+                    C64::new(1.0, 0.0) / (C64::new(k - w * w * m1, w * c) + sensor)
+                };
                 for method in [Method::Auto, Method::Modal] {
                     let r = a.response_at(&m, Some(&rows), &hz, Quantity::Displacement, method);
                     for (f, x) in hz.iter().zip(&r.values[0]) {
-                        let w = f * TAU;
-                        let kt = C64::new(kb, w * cb);
-                        let sensor = kt * (-w * w * m2) / (kt - w * w * m2);
-                        let exact = C64::new(1.0, 0.0) / (C64::new(k - w * w * m1, w * c) + sensor);
+                        let exact = exact(*f);
                         let x = x.expect("damped: bounded");
                         assert!(
                             (x - exact).norm() <= 1e-9 * exact.norm(),
@@ -430,10 +434,7 @@ fn a_soft_mount_beside_a_stiff_joint_keeps_its_response_at_the_peak() {
                     // And the peak the sweep refines onto, and every other point it picks.
                     let swept = a.sweep(&m, Some(&rows), Quantity::Displacement, method);
                     for (f, x) in swept.frequencies_hz.iter().zip(&swept.values[0]) {
-                        let w = f * TAU;
-                        let kt = C64::new(kb, w * cb);
-                        let sensor = kt * (-w * w * m2) / (kt - w * w * m2);
-                        let exact = C64::new(1.0, 0.0) / (C64::new(k - w * w * m1, w * c) + sensor);
+                        let exact = exact(*f);
                         let x = x.expect("damped: bounded");
                         assert!(
                             (x - exact).norm() <= 1e-9 * exact.norm(),

@@ -70,6 +70,23 @@ function skipDescription(body, at, kind) {
   }
 }
 
+/// A section of entries rewritten: `entry(p)` reads the entry at offset `p` of `body` and
+/// returns the pieces to write for it and the offset after it; the section's own header
+/// (id, size, count) is written anew.
+function rebuild(id, body, what, entry) {
+  let [count, p] = readU32(body, 0);
+  const section = [u32(count)];
+  for (let k = 0; k < count; k++) {
+    const [pieces, after] = entry(p);
+    section.push(...pieces);
+    p = after;
+  }
+  if (p !== body.length) throw new Error(`short-imports: the ${what} section has bytes after its ${what}s`);
+  const parts = section.map((s) => Uint8Array.from(s));
+  const length = parts.reduce((n, s) => n + s.length, 0);
+  return [Uint8Array.of(id, ...u32(length)), ...parts];
+}
+
 /// Renames the module's function imports and its closure-shim exports: returns the new module
 /// and the maps old → new name of each.
 export function shortenImports(wasm) {
@@ -82,11 +99,9 @@ export function shortenImports(wasm) {
     const id = bytes[at];
     const [size, start] = readU32(bytes, at + 1);
     const end = start + size;
+    const body = bytes.subarray(start, end);
     if (id === EXPORT_SECTION) {
-      const body = bytes.subarray(start, end);
-      let [count, p] = readU32(body, 0);
-      const section = [u32(count)];
-      for (let k = 0; k < count; k++) {
+      out.push(...rebuild(id, body, "export", (p) => {
         let len;
         [len, p] = readU32(body, p);
         const field = decoder.decode(body.subarray(p, p + len));
@@ -98,20 +113,10 @@ export function shortenImports(wasm) {
           exports.set(field, name);
         }
         const encoded = encoder.encode(name);
-        section.push(u32(encoded.length), encoded, body.subarray(p, after));
-        p = after;
-      }
-      if (p !== body.length) throw new Error("short-imports: the export section has bytes after its exports");
-      const parts = section.map((s) => Uint8Array.from(s));
-      const length = parts.reduce((n, s) => n + s.length, 0);
-      out.push(Uint8Array.of(id, ...u32(length)), ...parts);
-    } else if (id !== IMPORT_SECTION) {
-      out.push(bytes.subarray(at, end));
-    } else {
-      const body = bytes.subarray(start, end);
-      let [count, p] = readU32(body, 0);
-      const section = [u32(count)];
-      for (let k = 0; k < count; k++) {
+        return [[u32(encoded.length), encoded, body.subarray(p, after)], after];
+      }));
+    } else if (id === IMPORT_SECTION) {
+      out.push(...rebuild(id, body, "import", (p) => {
         let len;
         [len, p] = readU32(body, p);
         const module = body.subarray(p, p + len);
@@ -128,13 +133,10 @@ export function shortenImports(wasm) {
           names.set(field, name);
         }
         const encoded = encoder.encode(name);
-        section.push(u32(module.length), module, u32(encoded.length), encoded, body.subarray(p, after));
-        p = after;
-      }
-      if (p !== body.length) throw new Error("short-imports: the import section has bytes after its imports");
-      const parts = section.map((s) => Uint8Array.from(s));
-      const length = parts.reduce((n, s) => n + s.length, 0);
-      out.push(Uint8Array.of(id, ...u32(length)), ...parts);
+        return [[u32(module.length), module, u32(encoded.length), encoded, body.subarray(p, after)], after];
+      }));
+    } else {
+      out.push(bytes.subarray(at, end));
     }
     at = end;
   }

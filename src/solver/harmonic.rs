@@ -523,6 +523,18 @@ impl<'a> Harmonic<'a> {
         (free, shapes)
     }
 
+    /// The size `s` of the regularisation `+ s y yᵀ` that makes the system at ω² = `w2`
+    /// regular along its undamped motions on their pole (when `any`): the larger of ω² and the
+    /// largest ω_i², so that it is of the system's own size.
+    fn null_shift(&self, w2: f64, any: bool) -> f64 {
+        if !any {
+            return 0.0;
+        }
+        let top = self.modes.omega.iter().fold(0.0f64, |a, w| a.max(w * w));
+        let s = w2.max(top);
+        if s > 0.0 { s } else { 1.0 }
+    }
+
     /// The whole modal system `(diag(z_i) + iω Vᵀ G_c V) q = Φᵀ F`, `X = Φ q`, by an LU with
     /// partial pivoting, each row and column scaled by `1/sqrt(ω_i² + ω² + ω Ĉ_ii)`: where the
     /// Woodbury identity would divide by a dashpot-coupled mode on its pole, and at every
@@ -565,13 +577,7 @@ impl<'a> Harmonic<'a> {
             .map(|&i| DVector::from_fn(n, |k, _| if k == i { 1.0 } else { 0.0 }))
             .chain(combinations)
             .collect();
-        let shift = if null.is_empty() {
-            0.0
-        } else {
-            let top = self.modes.omega.iter().fold(0.0f64, |a, w| a.max(w * w));
-            let s = w2.max(top);
-            if s > 0.0 { s } else { 1.0 }
-        };
+        let shift = self.null_shift(w2, !null.is_empty());
         let c_d = self.dashpot_damping.get_or_init(|| {
             let gv = DMatrix::from_fn(self.g.len(), n, |a, i| self.g[a] * self.v[(a, i)]);
             self.v.transpose() * gv
@@ -646,13 +652,7 @@ impl<'a> Harmonic<'a> {
                 load[j] -= p * (self.asm.mass[j] * y[j]);
             }
         }
-        let shift = if null.is_empty() {
-            0.0
-        } else {
-            let top = self.modes.omega.iter().fold(0.0f64, |a, w| a.max(w * w));
-            let s = w2.max(top);
-            if s > 0.0 { s } else { 1.0 }
-        };
+        let shift = self.null_shift(w2, !null.is_empty());
         let scale: Vec<f64> = (0..n)
             .map(|i| {
                 let m = self.asm.mass[i];
