@@ -503,6 +503,10 @@ fn numbers_in_messages_are_short_and_say_what_is_wrong() {
         &with_points("2.5"),
         "points must be a whole number ≥ 0, got the number 2.5",
     );
+    // A whole number written as a float is that number.
+    let (file, model) = Model::from_json(&with_points("1000.0")).unwrap();
+    assert_eq!(file.analysis.unwrap().points, Some(1000));
+    assert_eq!(model.sweep.points, 1000);
 }
 
 /// A refused end of the sweep is not compared with the other as its default.

@@ -114,7 +114,7 @@ fn opening_files() {
             .contains("line 1, column 3")
     );
     // A file too large to read is refused unread (the page asks its size first), with why.
-    let reason = damperlab::model::file::too_large(5 << 30).unwrap();
+    let reason = damperlab::model::file::too_large(5 << 30u64).unwrap();
     assert!(damperlab::model::file::too_large(4 << 20).is_none());
     let huge = s
         .apply(Action::OpenRefused {

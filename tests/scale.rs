@@ -449,3 +449,61 @@ fn a_soft_mount_beside_a_stiff_joint_keeps_its_response_at_the_peak() {
     }
     assert_eq!(cases, 24);
 }
+
+/// A frame on an isotropic mount (a repeated pair of soft modes, x and y) damped by a dashpot
+/// along one direction only (at five angles), with a 1 g sensor on a 1e12 N/m joint, driven
+/// along the dashpot, at the pair's own frequency: the motion across the dashpot is undamped
+/// on its pole and taken out (the load does not excite it), and the motion along it is a
+/// damped oscillator with the sensor on a spring, whose closed form the response must keep.
+/// The regularisation that takes the undamped motion out is of that motion's own size; of the
+/// joint's 1e15 rad²/s² it swamped the dashpot's ωc in the same rows (5e-4 relative at 7°).
+#[wasm_bindgen_test(unsupported = test)]
+fn a_repeated_pair_damped_in_one_direction_beside_a_stiff_joint() {
+    for angle in [30.0f64, 7.0, 45.0, 77.0, 123.0] {
+        let (m1, m2, k, kb, c) = (1.0, 1e-3, 150.0, 1e12, 0.5);
+        let (s, co) = (angle.to_radians().sin(), angle.to_radians().cos());
+        let text = format!(
+            r#"{{"format": "damperlab-model", "version": 1,
+            "bodies": [{{"id": "frame", "mass": {m1:e}, "position": [0, 0], "guide": ["x", "y"]}},
+                       {{"id": "sensor", "mass": {m2:e}, "position": [0, 0.01], "guide": ["x", "y"]}}],
+            "springs": [{{"id": "mount", "kind": "bushing", "from": "ground", "to": "frame", "at": [0, 0], "kx": {k:e}, "ky": {k:e}}},
+                        {{"id": "bolt", "kind": "bushing", "from": "frame", "to": "sensor", "at": [0, 0.01], "kx": {kb:e}, "ky": {kb:e}}}],
+            "dampers": [{{"id": "along-30", "kind": "bushing", "from": "ground", "to": "frame", "at": [0, 0], "angle_deg": {angle}, "cx": {c:e}}}],
+            "loads": [{{"id": "f", "kind": "force", "body": "frame", "fx": {co:e}, "fy": {s:e}}}]}}"#
+        );
+        let m = model(&text);
+        let a = Analysis::for_response(&m).unwrap();
+        let w1 = a.modes.omega[0];
+        assert!(
+            (a.modes.omega[1] - w1).abs() <= 1e-12 * w1,
+            "a repeated pair"
+        );
+        let probe = |axis| damperlab::model::Probe {
+            body: 0,
+            at: [0.0, 0.0],
+            axis,
+            label: String::new(),
+        };
+        let rows = a.assembly.probe_matrix(
+            &m,
+            &[
+                probe(damperlab::model::Axis::X),
+                probe(damperlab::model::Axis::Y),
+            ],
+        );
+        for method in [Method::Auto, Method::Modal] {
+            let r = a.response_at(&m, Some(&rows), &[w1 / TAU], Quantity::Displacement, method);
+            let w = w1;
+            let sensor = C64::new(kb, 0.0) * (-w * w * m2) / (C64::new(kb - w * w * m2, 0.0));
+            let along = C64::new(1.0, 0.0) / (C64::new(k - w * w * m1, w * c) + sensor);
+            for (o, share) in [(0, co), (1, s)] {
+                let x = r.values[o][0].expect("the load does not excite the undamped motion");
+                let exact = along * share;
+                assert!(
+                    (x - exact).norm() <= 1e-9 * along.norm(),
+                    "{angle}°, {method:?}, output {o}: {x} vs {exact}"
+                );
+            }
+        }
+    }
+}

@@ -1070,19 +1070,30 @@ pub(crate) fn quoted_char(c: char) -> String {
 /// so that 5000 springs take n log n comparisons, not n².
 pub(crate) fn repeats<'a>(ids: impl Iterator<Item = &'a str>) -> Vec<bool> {
     let ids: Vec<&str> = ids.collect();
-    // FNV-1a: equal ids have equal keys; unequal ones that collide are told apart below.
-    let key = |id: &str| {
-        id.bytes().fold(0xcbf2_9ce4_8422_2325u64, |h, b| {
+    // Two FNV-1a hashes (of two offset bases): equal ids have equal keys; unequal ones that
+    // collide in both are told apart below, pairwise, which ids made to collide in one 53-bit
+    // hash cannot force on a long run.
+    let key = |id: &str, basis: u64| {
+        id.bytes().fold(basis, |h, b| {
             (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3)
         }) as f64
     };
-    let keys: Vec<f64> = ids.iter().map(|id| key(id)).collect();
-    let order = crate::sort::ascending(&keys);
+    let first: Vec<f64> = ids
+        .iter()
+        .map(|id| key(id, 0xcbf2_9ce4_8422_2325))
+        .collect();
+    let second: Vec<f64> = ids
+        .iter()
+        .map(|id| key(id, 0x9e37_79b9_7f4a_7c15))
+        .collect();
+    let mut order: Vec<usize> = (0..ids.len()).collect();
+    crate::sort::by_two_keys(&mut order, |&i| first[i], |&i| second[i]);
+    let same = |a: usize, b: usize| first[a] == first[b] && second[a] == second[b];
     let mut repeated = vec![false; ids.len()];
     let mut start = 0;
     while start < order.len() {
         let mut end = start + 1;
-        while end < order.len() && keys[order[end]] == keys[order[start]] {
+        while end < order.len() && same(order[end], order[start]) {
             end += 1;
         }
         // Within a run the indices ascend (the sort is stable): each is compared with those

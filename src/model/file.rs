@@ -353,8 +353,9 @@ pub struct OutputFile {
 
 /// Why a model text of `bytes` bytes is refused unread, if it is: more than
 /// [`MAX_TEXT_BYTES`]. (The page and the command line ask before they read a file whole.)
-pub fn too_large(bytes: usize) -> Option<String> {
-    (bytes > MAX_TEXT_BYTES).then(|| {
+pub fn too_large(bytes: u64) -> Option<String> {
+    // u64: a file's size on the page (wasm32's usize is 32 bits) can be 5 GB.
+    (bytes > MAX_TEXT_BYTES as u64).then(|| {
         format!("the model is {bytes} bytes; the largest accepted is {MAX_TEXT_BYTES} bytes")
     })
 }
@@ -363,7 +364,7 @@ impl ModelFile {
     /// Reads a model from JSON text, reporting every structural problem.
     /// It does not check the physics (masses, references…): [`super::Model::check`] does.
     pub fn from_json(text: &str) -> Result<ModelFile, ModelError> {
-        if let Some(message) = too_large(text.len()) {
+        if let Some(message) = too_large(text.len() as u64) {
             return Err(ModelError::single(Location::default(), message));
         }
         // A byte-order mark (Windows editors write one) is not part of the JSON.
@@ -552,7 +553,7 @@ fn not_a_number(field: &str, value: &Value) -> String {
     }
 }
 
-/// The first key written twice in one object of `json` (text serde_json has read as valid
+/// A key written twice in one object of `json` (text serde_json has read as valid
 /// JSON), as a problem at its second place: serde_json keeps the last value without a word,
 /// so `"mass": -5, "mass": 10` would open as a valid 10 kg. Each object's keys are told apart
 /// by [`crate::model::check::repeats`] (sorted, not compared pairwise: an object of 100 000
@@ -709,17 +710,15 @@ impl<'m, 'i> Obj<'m, 'i> {
         self.opt_number(field)
     }
 
-    /// A whole number ≥ 0; one beyond any u64 (1e30) is `u64::MAX`, which the check refuses
-    /// as out of range.
+    /// A whole number ≥ 0, also written as a float (`1000.0`, `1e3`); one beyond any u64
+    /// (1e30) is `u64::MAX`, which the check refuses as out of range.
     fn opt_integer(&mut self, field: &str) -> Option<u64> {
         let value = self.map.get(field)?;
         match value.as_u64() {
             Some(x) => Some(x),
-            None if value
-                .as_f64()
-                .is_some_and(|v| v >= 1.8e19 && v.fract() == 0.0) =>
-            {
-                Some(u64::MAX)
+            None if value.as_f64().is_some_and(|v| v >= 0.0 && v.fract() == 0.0) => {
+                // (`as` saturates: beyond u64 it is u64::MAX.)
+                value.as_f64().map(|v| v as u64)
             }
             None => {
                 let message = format!(
@@ -1252,7 +1251,11 @@ fn read_harmonic(m: &Map<String, Value>, field: &str, o: &mut Obj<'_, '_>) -> Op
         Some(v) => match v.as_u64().and_then(|n| u32::try_from(n).ok()) {
             Some(n) => Some(n),
             // A whole number beyond u32 is out of the check's range, as a large one is.
-            None if v.as_f64().is_some_and(|x| x >= 0.0 && x.fract() == 0.0) => Some(u32::MAX),
+            // A whole number written as a float (`2.0`) is that order; one beyond u32 is
+            // u32::MAX (`as` saturates), out of the check's range, as a large one is.
+            None if v.as_f64().is_some_and(|x| x >= 0.0 && x.fract() == 0.0) => {
+                v.as_f64().map(|x| x as u32)
+            }
             None => {
                 o.problem(
                     field,

@@ -177,7 +177,7 @@ impl fmt::Display for ShareError {
             ShareError::Damaged(reason) => write!(f, "this link is damaged: {reason}"),
             ShareError::Invalid(e) => {
                 write!(f, "this link's model is not valid: {}", e.first())?;
-                match e.issues.len() {
+                match e.count() {
                     1 => Ok(()),
                     2 => write!(f, " (and 1 more problem)"),
                     n => write!(f, " (and {} more problems)", n - 1),

@@ -262,8 +262,9 @@ impl<'a> Harmonic<'a> {
         } else {
             method
         };
-        // Woodbury costs about r² n per frequency, an LU of the modal system n³/3.
-        let dense = method != Method::Direct && 3 * g.len() * g.len() > n * n;
+        // Woodbury costs about r² n per frequency, an LU of the modal system n³/3: `Auto` takes
+        // the cheaper; `Modal` is the Woodbury route (the tests hold it to the others).
+        let dense = method == Method::Auto && 3 * g.len() * g.len() > n * n;
         let method = match method {
             Method::Auto => Method::Modal,
             m => m,
@@ -523,9 +524,10 @@ impl<'a> Harmonic<'a> {
         (free, shapes)
     }
 
-    /// The size `s` of the regularisation `+ s y yᵀ` that makes the system at ω² = `w2`
-    /// regular along its undamped motions on their pole (when `any`): the larger of ω² and the
-    /// largest ω_i², so that it is of the system's own size.
+    /// The size `s` of the direct route's regularisation `+ s (MY)(MY)ᵀ` that makes
+    /// `K − ω²M + iωC` (ω² = `w2`) regular along its undamped motions on their pole (when
+    /// `any`): the larger of ω² and the largest ω_i², of the assembled system's own size.
+    #[cfg(feature = "direct-solve")]
     fn null_shift(&self, w2: f64, any: bool) -> f64 {
         if !any {
             return 0.0;
@@ -577,15 +579,34 @@ impl<'a> Harmonic<'a> {
             .map(|&i| DVector::from_fn(n, |k, _| if k == i { 1.0 } else { 0.0 }))
             .chain(combinations)
             .collect();
-        let shift = self.null_shift(w2, !null.is_empty());
         let c_d = self.dashpot_damping.get_or_init(|| {
             let gv = DMatrix::from_fn(self.g.len(), n, |a, i| self.g[a] * self.v[(a, i)]);
             self.v.transpose() * gv
         });
-        let scale: Vec<f64> = (0..n)
+        // Each row's own size, without the regularisation.
+        let size: Vec<f64> = (0..n)
             .map(|i| {
                 let wi2 = self.modes.omega[i] * self.modes.omega[i];
-                let d = wi2 + w2 + omega * (self.c_prop[i] + c_d[(i, i)]).abs() + shift;
+                wi2 + w2 + omega * (self.c_prop[i] + c_d[(i, i)]).abs()
+            })
+            .collect();
+        // The regularisation is of the size of the rows it touches (about ω², the motions being
+        // on their pole), not of the whole model's: beside a 1e12 N/m joint's 1e15 rad²/s² it
+        // would swamp the damped direction's ωc in the same rows (measured: a relative error of
+        // 0.97 at the repeated pair's frequency).
+        let touched = |i: usize| null.iter().map(|y| y[i] * y[i]).sum::<f64>();
+        let shift = if null.is_empty() {
+            0.0
+        } else {
+            let s = (0..n)
+                .filter(|&i| touched(i) > 0.0)
+                .map(|i| size[i])
+                .fold(0.0, f64::max);
+            if s > 0.0 { s } else { 1.0 }
+        };
+        let scale: Vec<f64> = (0..n)
+            .map(|i| {
+                let d = size[i] + shift * touched(i);
                 if d > 0.0 { 1.0 / d.sqrt() } else { 1.0 }
             })
             .collect();

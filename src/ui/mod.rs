@@ -73,7 +73,7 @@ pub fn send<E: 'static>(state: &StateHandle, action: Action) -> Callback<E> {
 /// (or its problems shown, the current model kept).
 pub fn open_file(state: &StateHandle, file: web_sys::File) {
     let name = file.name();
-    if let Some(reason) = crate::model::file::too_large(file.size() as usize) {
+    if let Some(reason) = crate::model::file::too_large(file.size() as u64) {
         state.dispatch(Action::OpenRefused { name, reason });
         return;
     }
