@@ -412,7 +412,8 @@ impl Checker<'_> {
         }
 
         let mut bodies = Vec::with_capacity(file.bodies.len());
-        let repeated = repeats(file.bodies.iter().map(|b| b.id.as_str()));
+        let ids: Vec<&str> = file.bodies.iter().map(|b| b.id.as_str()).collect();
+        let repeated = repeats(&ids);
         for (i, b) in file.bodies.iter().enumerate() {
             let location = Location::element(Collection::Bodies, i, Some(&b.id));
             self.id(&location, &b.id, repeated[i], "body");
@@ -452,7 +453,8 @@ impl Checker<'_> {
         };
 
         let mut loads = Vec::with_capacity(file.loads.len());
-        let repeated = repeats(file.loads.iter().map(|l| l.id.as_str()));
+        let ids: Vec<&str> = file.loads.iter().map(|l| l.id.as_str()).collect();
+        let repeated = repeats(&ids);
         for (i, l) in file.loads.iter().enumerate() {
             let location = Location::element(Collection::Loads, i, Some(&l.id));
             self.id(&location, &l.id, repeated[i], "load");
@@ -593,7 +595,8 @@ impl Checker<'_> {
     ) -> Vec<Link> {
         let views: Vec<LinkView> = views.collect();
         let mut links = Vec::with_capacity(views.len());
-        let repeated = repeats(views.iter().map(|v| v.id));
+        let ids: Vec<&str> = views.iter().map(|v| v.id).collect();
+        let repeated = repeats(&ids);
         for (i, v) in views.iter().enumerate() {
             let location = Location::element(collection, i, Some(v.id));
             self.id(&location, v.id, repeated[i], what);
@@ -1068,8 +1071,9 @@ pub(crate) fn quoted_char(c: char) -> String {
 /// For each id of a list, whether an earlier one is the same: by sorting on a hash of the id
 /// (the crate's one sort, see [`crate::sort`]) and comparing within each run of equal hashes,
 /// so that 5000 springs take n log n comparisons, not n².
-pub(crate) fn repeats<'a>(ids: impl Iterator<Item = &'a str>) -> Vec<bool> {
-    let ids: Vec<&str> = ids.collect();
+/// (One copy, not inlined: the checker calls it for each list.)
+#[inline(never)]
+pub(crate) fn repeats(ids: &[&str]) -> Vec<bool> {
     // Two FNV-1a hashes (of two offset bases): equal ids have equal keys; unequal ones that
     // collide in both are told apart below, pairwise, which ids made to collide in one 53-bit
     // hash cannot force on a long run.
@@ -1144,7 +1148,8 @@ mod tests {
     fn repeats_match_the_quadratic_comparison() {
         let mut ids: Vec<String> = (0..3000).map(|k| format!("b{}", k % 1777)).collect();
         ids.extend(["", "a", "", "ä", "a\u{0308}", "ä"].map(str::to_owned));
-        let got = repeats(ids.iter().map(String::as_str));
+        let refs: Vec<&str> = ids.iter().map(String::as_str).collect();
+        let got = repeats(&refs);
         for (i, id) in ids.iter().enumerate() {
             assert_eq!(got[i], ids[..i].contains(id), "{i}: {id:?}");
         }

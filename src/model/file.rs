@@ -576,7 +576,8 @@ pub(crate) fn duplicate_key(json: &[u8]) -> Option<ModelError> {
             }
             b'}' | b']' => {
                 if let Some(Some(keys)) = open.pop() {
-                    let repeated = super::check::repeats(keys.iter().map(|k| k.0.as_str()));
+                    let names: Vec<&str> = keys.iter().map(|k| k.0.as_str()).collect();
+                    let repeated = super::check::repeats(&names);
                     if let Some(k) = repeated.iter().position(|r| *r) {
                         let (key, line, column) = &keys[k];
                         let shown = compact(&Value::String(key.clone()));
@@ -608,8 +609,12 @@ pub(crate) fn duplicate_key(json: &[u8]) -> Option<ModelError> {
                 }
                 if expect_key && let Some(Some(keys)) = open.last_mut() {
                     let raw = &json[start..(i + 1).min(json.len())];
-                    // Escapes (`"m\u0061ss"` is "mass") are read as JSON reads them.
-                    let key: String = serde_json::from_slice(raw).unwrap_or_default();
+                    // Escapes (`"m\u0061ss"` is "mass") are read as JSON reads them (as a
+                    // Value: the reader's own parser, not another copy of it for a String).
+                    let key = match serde_json::from_slice::<Value>(raw) {
+                        Ok(Value::String(s)) => s,
+                        _ => String::new(),
+                    };
                     keys.push((key, line, start - line_start + 1));
                 }
             }
