@@ -118,6 +118,11 @@ test("the cursor reads a peak exactly: next peak, a typed speed, a mode's freque
     await page.keyboard.press("p");
     await page.waitForFunction(() => /No peak above/.test(document.querySelector("#chart-note").textContent));
     assert.equal(await cursorHz(page), f);
+    // The note is about where the cursor was: moving it another way takes the note away.
+    await page.keyboard.press("Home");
+    await page.waitForFunction(() => document.querySelector("#chart-note").hidden);
+    await page.keyboard.press("p");
+    await page.waitForFunction((f) => Math.abs(Number(document.querySelector("#chart-canvas").getAttribute("aria-valuenow")) - f) < 1e-3, fPeak);
     // A typed motor speed in rpm.
     await page.fill("#cursor-hz", "150 rpm");
     await page.press("#cursor-hz", "Enter");

@@ -58,6 +58,16 @@ pub fn ChartView(props: &Props) -> Html {
     let note = use_state(|| None::<String>);
     let r = &props.results;
     let view = &state.view;
+    // "No peak above 6.71 Hz" is about where the cursor was: it goes when the cursor moves
+    // (by Home, End, a drag, a typed frequency), not only with the next jump.
+    {
+        let note = note.clone();
+        use_effect_with(r.excitation_hz.to_bits(), move |_| {
+            if note.as_ref().is_some_and(|n| n.starts_with("No ")) {
+                note.set(None);
+            }
+        });
+    }
 
     // Track the box's size (and the device pixel ratio) so that the chart redraws sharp.
     {
