@@ -399,14 +399,7 @@ impl Checker<'_> {
                 MAX_ELEMENTS
             };
             if count > limit {
-                self.fail(
-                    &top,
-                    list.key(),
-                    format!(
-                        "the model has {count} {}; at most {limit} are accepted",
-                        list.key()
-                    ),
-                );
+                self.fail(&top, list.key(), too_many(list.key(), count, limit));
                 return Model::empty();
             }
         }
@@ -790,10 +783,7 @@ impl Checker<'_> {
                     self.fail(
                         location,
                         "harmonics",
-                        format!(
-                            "harmonics has {} terms; at most {MAX_HARMONICS} are accepted",
-                            harmonics.len()
-                        ),
+                        too_many("harmonics", harmonics.len(), MAX_HARMONICS),
                     );
                     return None;
                 }
@@ -944,10 +934,7 @@ impl Checker<'_> {
             self.fail(
                 &loc,
                 "outputs",
-                format!(
-                    "{} outputs; at most {MAX_OUTPUTS} are accepted",
-                    a.outputs.len()
-                ),
+                too_many("outputs", a.outputs.len(), MAX_OUTPUTS),
             );
             return (sweep, Vec::new());
         }
@@ -1121,8 +1108,19 @@ pub(crate) fn shown(v: f64) -> String {
     }
 }
 
+/// Why a list `key` of `n` entries is refused, its limit being `limit`: worded once for the
+/// file reader (which refuses it before reading the entries) and the check (for a model built
+/// otherwise, the editor's).
+pub(crate) fn too_many(key: &str, n: usize, limit: usize) -> String {
+    match key {
+        "harmonics" => format!("harmonics has {n} terms; at most {limit} are accepted"),
+        "outputs" => format!("{n} outputs; at most {limit} are accepted"),
+        _ => format!("the model has {n} {key}; at most {limit} are accepted"),
+    }
+}
+
 /// `c`, or `�` for a control or invisible character, in a quoted name.
-fn printable(c: char) -> char {
+pub(crate) fn printable(c: char) -> char {
     if invisible(c) { '\u{FFFD}' } else { c }
 }
 

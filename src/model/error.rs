@@ -62,17 +62,7 @@ impl fmt::Display for Issue {
                 // The id as a reader can see it: a line break or an escape sequence in it
                 // would forge a line of the message or reach the terminal, and a long one
                 // would fill the screen.
-                let mut shown: String = id
-                    .chars()
-                    .take(40)
-                    .map(|c| {
-                        if super::check::invisible(c) {
-                            '\u{FFFD}'
-                        } else {
-                            c
-                        }
-                    })
-                    .collect();
+                let mut shown: String = id.chars().take(40).map(super::check::printable).collect();
                 if id.chars().nth(40).is_some() {
                     shown.push('…');
                 }

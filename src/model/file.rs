@@ -792,13 +792,7 @@ impl<'m, 'i> Obj<'m, 'i> {
                 Vec::new()
             }
             Some(Value::Array(items)) if items.len() > limit => {
-                // As the check words it for a model built otherwise (the editor's).
-                let n = items.len();
-                let message = match field {
-                    "harmonics" => format!("harmonics has {n} terms; at most {limit} are accepted"),
-                    "outputs" => format!("{n} outputs; at most {limit} are accepted"),
-                    _ => format!("the model has {n} {field}; at most {limit} are accepted"),
-                };
+                let message = super::check::too_many(field, items.len(), limit);
                 self.problem(field, message);
                 Vec::new()
             }
@@ -1255,7 +1249,6 @@ fn read_harmonic(m: &Map<String, Value>, field: &str, o: &mut Obj<'_, '_>) -> Op
     let order = match m.get("order") {
         Some(v) => match v.as_u64().and_then(|n| u32::try_from(n).ok()) {
             Some(n) => Some(n),
-            // A whole number beyond u32 is out of the check's range, as a large one is.
             // A whole number written as a float (`2.0`) is that order; one beyond u32 is
             // u32::MAX (`as` saturates), out of the check's range, as a large one is.
             None if v.as_f64().is_some_and(|x| x >= 0.0 && x.fract() == 0.0) => {

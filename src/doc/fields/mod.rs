@@ -449,5 +449,5 @@ pub fn parse_value(text: &str, current: f64) -> Result<f64, String> {
             "\"{t}\": write a change in percent with its sign, e.g. +20 % or -10 %"
         ));
     }
-    parse_number(&t.replace('−', "-"))
+    parse_number(t)
 }
