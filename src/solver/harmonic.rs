@@ -584,7 +584,7 @@ impl<'a> Harmonic<'a> {
             self.v.transpose() * gv
         });
         // Each row's own size, without the regularisation.
-        let size: Vec<f64> = (0..n)
+        let row_size: Vec<f64> = (0..n)
             .map(|i| {
                 let wi2 = self.modes.omega[i] * self.modes.omega[i];
                 wi2 + w2 + omega * (self.c_prop[i] + c_d[(i, i)]).abs()
@@ -592,21 +592,21 @@ impl<'a> Harmonic<'a> {
             .collect();
         // The regularisation is of the size of the rows it touches (about ω², the motions being
         // on their pole), not of the whole model's: beside a 1e12 N/m joint's 1e15 rad²/s² it
-        // would swamp the damped direction's ωc in the same rows (measured: a relative error of
-        // 0.97 at the repeated pair's frequency).
+        // would swamp the damped direction's ωc in the same rows (5e-4 relative at a repeated
+        // pair's frequency in tests/scale.rs, up to 0.97 in a review's 2 × 2 copy).
         let touched = |i: usize| null.iter().map(|y| y[i] * y[i]).sum::<f64>();
         let shift = if null.is_empty() {
             0.0
         } else {
             let s = (0..n)
                 .filter(|&i| touched(i) > 0.0)
-                .map(|i| size[i])
+                .map(|i| row_size[i])
                 .fold(0.0, f64::max);
             if s > 0.0 { s } else { 1.0 }
         };
         let scale: Vec<f64> = (0..n)
             .map(|i| {
-                let d = size[i] + shift * touched(i);
+                let d = row_size[i] + shift * touched(i);
                 if d > 0.0 { 1.0 / d.sqrt() } else { 1.0 }
             })
             .collect();

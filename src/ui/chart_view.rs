@@ -262,12 +262,13 @@ pub fn ChartView(props: &Props) -> Html {
                     .min_by(|x, y| (x.1 - f).abs().total_cmp(&(y.1 - f).abs()))
                     .map(|(i, fi, zeta)| (i, zeta.max(1e-3) * fi))
             };
+            let here = (kind == Extreme::Peak && on_peak)
+                .then(|| resonance(from))
+                .flatten();
             let same = |f: f64| {
-                kind == Extreme::Peak
-                    && on_peak
-                    && resonance(from).is_some_and(|(i, width)| {
-                        (f - from).abs() <= width && resonance(f).is_some_and(|(j, _)| j == i)
-                    })
+                here.is_some_and(|(i, width)| {
+                    (f - from).abs() <= width && resonance(f).is_some_and(|(j, _)| j == i)
+                })
             };
             let mut found = nearest(from);
             for _ in 0..r.probes.len() {

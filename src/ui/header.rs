@@ -92,14 +92,11 @@ pub fn Header() -> Html {
     let state = use_context::<StateHandle>().expect("state context");
     let entries = use_memo((), |_| menu());
     // The edited models the student left for others, kept in this browser (read again when
-    // the document changes).
+    // the document changes): the menu lists them and opens the one chosen from this list.
     let kept = {
         let latest = state.kept.clone();
         use_memo(state.document, move |_| {
             super::storage::kept_models(latest.as_deref())
-                .into_iter()
-                .map(|(f, _)| f.name.unwrap_or_else(|| "a model".to_owned()))
-                .collect::<Vec<_>>()
         })
     };
     let selected = match &state.source {
@@ -108,16 +105,16 @@ pub fn Header() -> Html {
     };
 
     let on_select = {
-        let state = state.clone();
+        let (state, kept) = (state.clone(), kept.clone());
         Callback::from(move |e: Event| {
             let select: HtmlSelectElement = e.target_unchecked_into();
             let slug = select.value();
             if let Some(k) = slug.strip_prefix(KEPT) {
-                let kept = super::storage::kept_models(state.kept.as_deref());
-                if let Some((file, source)) =
-                    k.parse().ok().and_then(|k: usize| kept.into_iter().nth(k))
-                {
-                    state.dispatch(Action::OpenStored { file, source });
+                if let Some((file, source)) = k.parse().ok().and_then(|k: usize| kept.get(k)) {
+                    state.dispatch(Action::OpenStored {
+                        file: file.clone(),
+                        source: source.clone(),
+                    });
                 }
             } else if !slug.is_empty() {
                 state.dispatch(Action::OpenBuiltin(slug));
@@ -211,8 +208,8 @@ pub fn Header() -> Html {
                     { for entries.iter().map(|(slug, name)| html! {
                         <option value={*slug} selected={selected == *slug}>{ name.clone() }</option>
                     }) }
-                    { for kept.iter().enumerate().map(|(k, name)| html! {
-                        <option value={format!("{KEPT}{k}")}>{ format!("Your kept model: {name}") }</option>
+                    { for kept.iter().enumerate().map(|(k, (file, _))| html! {
+                        <option value={format!("{KEPT}{k}")}>{ format!("Your kept model: {}", file.name.as_deref().unwrap_or("a model")) }</option>
                     }) }
                 </select>
                 <button type="button" class="button" id="new-model" onclick={new_model}
