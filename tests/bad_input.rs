@@ -493,6 +493,13 @@ fn numbers_in_messages_are_short_and_say_what_is_wrong() {
         &format!(r#""mass": "{digits}","#),
     ));
     assert!(e.len() < 300, "{} characters", e.len());
+    rejects(
+        &edited(
+            r#""angle_deg": 0, "kx": 2500"#,
+            r#""angle_deg": 2e6, "kx": 2500"#,
+        ),
+        "angle_deg must be an angle within ±1e6 degrees, got 2000000",
+    );
     let with_points = |p: &str| edited(r#""points": 1000"#, &format!(r#""points": {p}"#));
     rejects(
         &with_points("1e30"),
