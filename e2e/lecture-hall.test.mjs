@@ -47,6 +47,12 @@ test("on a 1280×720 projector the model, the table and the whole chart are on o
       const r = await rect(page, id);
       assert.ok(r.top >= 0 && r.bottom <= vh + 0.5, `${id} is inside the 720 px screen: ${JSON.stringify(r)}`);
     }
+    // Every mode of the opening model (the block with its damper: four) is in the table's box,
+    // none scrolled out of it.
+    const box = await rect(page, ".panel-modes .modes");
+    const rows = await page.$$eval("#modes-table tbody tr", (trs) => trs.map((t) => t.getBoundingClientRect().bottom));
+    assert.equal(rows.length, 4);
+    for (const [i, bottom] of rows.entries()) assert.ok(bottom <= box.bottom + 0.5, `mode ${i + 1} is in the table's box: ${bottom} > ${box.bottom}`);
     // The chart's frequency axis is drawn inside its canvas, at its foot: the canvas's bottom
     // on screen is the axis's.
     const chart = await rect(page, "#chart-canvas");
@@ -69,6 +75,35 @@ test("on a 1280×720 projector the model, the table and the whole chart are on o
     await page.screenshot({ path: join(SHOTS, "41-projector-150-percent.png") });
   } finally {
     await zoomed.close();
+  }
+});
+
+test("on a 1280×720 projector the designer's controls and the chart are on one screen", async () => {
+  const context = await browser({ width: 1280, height: 720 });
+  try {
+    const { page, errors } = await open(context, server.url);
+    await chooseModel(page, "paper-block");
+    await page.click("#designer-open");
+    await page.waitForSelector("#designer-reduction");
+    const vh = await page.evaluate(() => innerHeight);
+    // Each control the student moves, scrolled to, has the whole chart beside it.
+    for (const id of ["#designer-mode", "#designer-mu", "#designer-mistune", "#designer-reduction", "#designer-add"]) {
+      await page.locator(id).scrollIntoViewIfNeeded();
+      const control = await rect(page, id);
+      assert.ok(control.top >= 0 && control.bottom <= vh + 0.5, `${id} is on screen: ${JSON.stringify(control)}`);
+      const chart = await rect(page, "#chart-canvas");
+      assert.ok(chart.top >= 0 && chart.bottom <= vh + 0.5, `the chart is on screen beside ${id}: ${JSON.stringify(chart)}`);
+      assert.ok(chart.left >= control.right, `the chart is beside ${id}, not over it`);
+    }
+    await page.screenshot({ path: join(SHOTS, "40b-projector-designer.png") });
+    // Closed, the layout is as before: the chart scrolls with the page.
+    await page.click("#designer button[aria-label=\"Close the designer\"]");
+    await page.evaluate(() => scrollTo(0, document.body.scrollHeight));
+    const chart = await rect(page, "#chart-canvas");
+    assert.ok(chart.bottom < 0, `with the designer closed the chart scrolls away: ${JSON.stringify(chart)}`);
+    assert.deepEqual(errors, []);
+  } finally {
+    await context.close();
   }
 });
 
