@@ -260,12 +260,22 @@ pub fn draw(
             let style = TextStyle::from(caption.clone())
                 .color(&RGBColor(60, 60, 60))
                 .pos(Pos::new(HPos::Left, VPos::Top));
-            root.draw(&Text::new(
-                panel.y_label.clone(),
-                (xs.start + px(6.0), ys.start + px(2.0)),
-                style,
-            ))
-            .map_err(|e| e.to_string())?;
+            let at = (xs.start + px(6.0), ys.start + px(2.0));
+            // On a light ground of its own, so that a marker's dashes or a curve passing under
+            // it do not cross the words (large text makes the caption reach the first markers).
+            if let Ok((w, h)) = root.estimate_text_size(&panel.y_label, &style) {
+                let (w, h) = (w as i32, h as i32);
+                root.draw(&Rectangle::new(
+                    [
+                        (at.0 - px(2.0), at.1),
+                        (at.0 + w + px(2.0), at.1 + h + px(1.0)),
+                    ],
+                    WHITE.mix(0.85).filled(),
+                ))
+                .map_err(|e| e.to_string())?;
+            }
+            root.draw(&Text::new(panel.y_label.clone(), at, style))
+                .map_err(|e| e.to_string())?;
         }
         if x_px.is_none() {
             x_px = Some(amp.plotting_area().get_pixel_range().0);
