@@ -749,11 +749,16 @@ fn present_mode_refuses_every_edit() {
         },
         Action::RequestDelete(Target::Body(0)),
         Action::BeginGesture,
+        Action::NewModel,
     ] {
         let t = apply(&s, action);
         assert_eq!(t.file, s.file);
+        assert_eq!(t.source, s.source);
         assert!(t.gesture.is_none());
     }
+    // The new model is refused with the reason, not silently.
+    let t = apply(&s, Action::NewModel);
+    assert!(t.status.as_deref().is_some_and(|m| m.contains("Unlock")), "{:?}", t.status);
     let t = apply(&s, Action::SetTool(Tool::Body));
     assert_eq!(t.tool, Tool::Select, "no tool but select while presenting");
     // Selecting still works.
@@ -1208,6 +1213,48 @@ fn handles_of_the_selection_drag_their_point() {
         scene::hit_handle(&r.scene, off, PointerKind::Mouse.tolerance()),
         None
     );
+}
+
+#[wasm_bindgen_test(unsupported = test)]
+fn a_resize_past_the_opposite_side_stops_short_of_it() {
+    // The block is 0.3 × 0.2 m about (0, 0); its right edge's grip dragged to x = −0.3, past
+    // the left edge, leaves it 8 px wide with its left edge where it was, not a 1 µm line.
+    let s = apply(&AppState::initial(), Action::Select(Some(Target::Body(0))));
+    let mut r = Rig::new(s);
+    let least = 8.0 / r.view.scale;
+    r.down(r.pointer(1, [0.15, 0.0], PointerKind::Mouse));
+    r.moved(r.pointer(1, [0.0, 0.0], PointerKind::Mouse));
+    r.moved(r.pointer(1, [-0.3, 0.0], PointerKind::Mouse));
+    r.up(r.pointer(1, [-0.3, 0.0], PointerKind::Mouse));
+    let b = &r.state.file.bodies[0];
+    let Some(Shape::Rect([w, h])) = b.shape else {
+        panic!("a rectangle: {:?}", b.shape)
+    };
+    assert!((w - least).abs() < 1e-6 * least + 1e-9, "{w} m wide, {least} m is 8 px");
+    assert_eq!(h, 0.2);
+    assert!((b.position[0] - 0.5 * w + 0.15).abs() < 1e-9, "the left edge stays");
+    // A circle's rim dragged onto its centre keeps a radius of 4 px.
+    let s = edit(
+        &new_model(),
+        Edit::AddBody {
+            shape: Shape::Circle(0.1),
+            centre: [0.0, 0.0],
+            mass: MassFrom::Given(10.0),
+        },
+    );
+    let s = apply(&s, Action::Select(Some(Target::Body(0))));
+    let mut r = Rig::new(s);
+    let least = 4.0 / r.view.scale;
+    let c = r.state.file.bodies[0].position;
+    let a = std::f64::consts::FRAC_PI_4;
+    let rim = [c[0] + 0.1 * a.cos(), c[1] + 0.1 * a.sin()];
+    r.down(r.pointer(1, rim, PointerKind::Mouse));
+    r.moved(r.pointer(1, c, PointerKind::Mouse));
+    r.up(r.pointer(1, c, PointerKind::Mouse));
+    let Some(Shape::Circle(radius)) = r.state.file.bodies[0].shape else {
+        panic!("a circle")
+    };
+    assert!((radius - least).abs() < 1e-6 * least + 1e-9, "radius {radius}, 4 px is {least}");
 }
 
 #[wasm_bindgen_test(unsupported = test)]

@@ -447,6 +447,14 @@ impl AppState {
                 )));
             }
             Action::NewModel => {
+                // One click on a projector must not empty the model being presented.
+                if self.present {
+                    next.status = Some(
+                        "Present mode: the model is locked. Unlock it to start a new model."
+                            .to_owned(),
+                    );
+                    return Some(next);
+                }
                 let file = empty_model();
                 let Ok(model) = Model::check(&file) else {
                     unreachable!("an empty model is valid")

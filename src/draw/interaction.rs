@@ -535,6 +535,7 @@ impl Interaction {
                         s.point
                     }
                 };
+                let point = keep_visible(cx, handle, point, p.alt);
                 (
                     Edit::Drag {
                         handle,
@@ -774,6 +775,55 @@ fn handle_anchor(cx: &Context, handle: Handle) -> [f64; 2] {
             }
         }
         Handle::Turn(_) => turn_centre(cx, handle),
+    }
+}
+
+/// The smallest outline a resize drag gives a body, in screen pixels: it stays in sight and
+/// can be grabbed again (a smaller size is typed in its fields).
+const MIN_OUTLINE_PX: f64 = 8.0;
+
+/// `point` for a resize grip held back so that the outline stays at least
+/// [`MIN_OUTLINE_PX`] across (`symmetric`: about the centre): dragged onto or past the
+/// opposite side, a rectangle stops short of it instead of becoming a line.
+fn keep_visible(cx: &Context, handle: Handle, point: [f64; 2], symmetric: bool) -> [f64; 2] {
+    let Handle::Resize(j, grip) = handle else {
+        return point;
+    };
+    let Some(b) = cx.state.file.bodies.get(j) else {
+        return point;
+    };
+    let least = MIN_OUTLINE_PX / cx.view.scale;
+    let c = b.position;
+    match (grip, b.shape) {
+        (crate::doc::Grip::Rect(sx, sy), Some(Shape::Rect([w, h]))) => {
+            let mut out = point;
+            for (k, s, size) in [(0usize, sx, w), (1, sy, h)] {
+                if s == 0 {
+                    continue;
+                }
+                let s = f64::from(s);
+                let (from, least) = if symmetric {
+                    (c[k], 0.5 * least)
+                } else {
+                    (c[k] - s * 0.5 * size, least)
+                };
+                out[k] = from + s * (s * (point[k] - from)).max(least);
+            }
+            out
+        }
+        (crate::doc::Grip::Rim, Some(Shape::Circle(_))) => {
+            let (dx, dy) = (point[0] - c[0], point[1] - c[1]);
+            let r = dx.hypot(dy);
+            let least = 0.5 * least;
+            if r >= least {
+                point
+            } else if r > 0.0 {
+                [c[0] + dx * least / r, c[1] + dy * least / r]
+            } else {
+                [c[0] + least, c[1]]
+            }
+        }
+        _ => point,
     }
 }
 

@@ -471,14 +471,11 @@ pub fn App() -> Html {
                         dispatcher.dispatch(Action::Escape);
                         return;
                     }
-                    if !(e.ctrl_key() || e.meta_key()) || e.alt_key() || in_text_field(&e) {
+                    if in_text_field(&e) {
                         return;
                     }
-                    let action = match e.key().to_ascii_lowercase().as_str() {
-                        "z" if e.shift_key() => Action::Redo,
-                        "z" => Action::Undo,
-                        "y" if e.ctrl_key() => Action::Redo,
-                        _ => return,
+                    let Some(action) = super::undo_key(&e) else {
+                        return;
                     };
                     e.prevent_default();
                     dispatcher.dispatch(action);

@@ -32,6 +32,41 @@ fn derived_note(key: &str) -> &'static str {
     }
 }
 
+/// Escape and undo in a text field. Escape takes back what was typed (and a refusal's text),
+/// leaving the model and the selection as they were; pressed again, with nothing typed, it
+/// goes on to the page (which closes the part). Ctrl/Cmd+Z and the redo keys undo the model's
+/// last change when nothing is being typed (after Enter, say); while a value is being typed
+/// they are the field's own.
+fn field_keys(
+    state: &StateHandle,
+    target: Target,
+    shown: String,
+    stored: String,
+    refused: bool,
+) -> Callback<KeyboardEvent> {
+    let dispatcher = state.dispatcher();
+    Callback::from(move |e: KeyboardEvent| {
+        let input: HtmlInputElement = e.target_unchecked_into();
+        let typing = input.value() != shown;
+        if e.key() == "Escape" {
+            if typing || refused {
+                e.prevent_default();
+                input.set_value(&stored);
+                if refused {
+                    // Selecting the part again clears the refusal shown under the field.
+                    dispatcher.dispatch(Action::Select(Some(target)));
+                }
+            }
+            return;
+        }
+        let Some(action) = super::undo_key(&e).filter(|_| !typing) else {
+            return;
+        };
+        e.prevent_default();
+        dispatcher.dispatch(action);
+    })
+}
+
 #[component]
 pub fn Fields(props: &Props) -> Html {
     let state = use_context::<StateHandle>().expect("state context");
@@ -68,21 +103,22 @@ pub fn Fields(props: &Props) -> Html {
                 Input::Number | Input::Text => {
                     // A derived value (an inertia from the outline) to four digits: it is
                     // read, not typed, and 0.10833333333333334 reads as noise.
-                    let text = match (error, spec.value.number()) {
-                        (Some(e), _) => e.text.clone(),
-                        (None, Some(v)) if spec.derived => crate::draw::format::sig(v, 4),
-                        (None, _) => spec.value.text(),
+                    let stored = match spec.value.number() {
+                        Some(v) if spec.derived => crate::draw::format::sig(v, 4),
+                        _ => spec.value.text(),
                     };
+                    let text = error.map_or_else(|| stored.clone(), |e| e.text.clone());
                     let onchange = Callback::from(move |e: Event| {
                         let input: HtmlInputElement = e.target_unchecked_into();
                         send(input.value());
                     });
+                    let onkeydown = field_keys(&state, target, text.clone(), stored, error.is_some());
                     let numeric = spec.input == Input::Number;
                     html! {
                         <input id={id.clone()} key={id.clone()} type="text"
                             inputmode={if numeric { "decimal" } else { "text" }}
                             class={classes!(numeric.then_some("number"))}
-                            autocomplete="off" spellcheck="false" value={text} onchange={onchange}
+                            autocomplete="off" spellcheck="false" value={text} onchange={onchange} onkeydown={onkeydown}
                             disabled={locked}
                             aria-invalid={error.is_some().to_string()}
                             aria-describedby={error.map(|_| error_id.clone())} />

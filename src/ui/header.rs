@@ -212,8 +212,8 @@ pub fn Header() -> Html {
                         <option value={format!("{KEPT}{k}")}>{ format!("Your kept model: {}", file.name.as_deref().unwrap_or("a model")) }</option>
                     }) }
                 </select>
-                <button type="button" class="button" id="new-model" onclick={new_model}
-                    title="Start from nothing but ground (undo brings the current model back)">{ "New model" }</button>
+                <button type="button" class="button" id="new-model" onclick={new_model} disabled={state.present}
+                    title={if state.present { "Present mode: unlock the model to start a new one" } else { "Start from nothing but ground (undo brings the current model back)" }}>{ "New model" }</button>
                 <label class="button" for="open-file">{ "Open…" }</label>
                 <input id="open-file" class="visually-hidden" type="file" accept=".json,application/json" onchange={on_open} />
                 <button type="button" class="button" onclick={on_download}>{ "Download JSON" }</button>

@@ -60,6 +60,20 @@ impl Reducible for AppState {
 /// The state handle shared by context.
 pub type StateHandle = UseReducerHandle<AppState>;
 
+/// The page's undo and redo keys: Ctrl/Cmd+Z undoes, Ctrl/Cmd+Shift+Z and Ctrl+Y redo (Alt
+/// is left to the browser).
+pub fn undo_key(e: &web_sys::KeyboardEvent) -> Option<Action> {
+    if !(e.ctrl_key() || e.meta_key()) || e.alt_key() {
+        return None;
+    }
+    match e.key().to_ascii_lowercase().as_str() {
+        "z" if e.shift_key() => Some(Action::Redo),
+        "z" => Some(Action::Undo),
+        "y" if e.ctrl_key() => Some(Action::Redo),
+        _ => None,
+    }
+}
+
 /// A callback that sends `action` to the document, whatever the event (a button's click, a
 /// checkbox's change). One closure type serves every such button, so the page carries its
 /// code once rather than once per button.
