@@ -73,6 +73,55 @@ fn overdamped_mode_and_pairing() {
     }
 }
 
+/// A dashpot that no motion of a mode deforms leaves that mode's ζ at exactly 0, not the
+/// rounding of its shape (8.8e-35 before): a block on a vertical coil and two bushings, and a
+/// free body hung from its top centre by a vertical dashpot, which the block's sway and
+/// rocking (no vertical motion at x = 0) do not stretch. Its bounce is damped, at the ζ of the
+/// pole of (m1 s² + c s + k)(m2 s + c) − c² s = 0 near i ω.
+#[wasm_bindgen_test(unsupported = test)]
+fn a_mode_no_dashpot_deforms_is_undamped_exactly() {
+    let m = model(
+        r#"{"format": "damperlab-model", "version": 1,
+        "bodies": [
+          {"id": "block", "mass": 6.28, "position": [0, 0], "shape": {"rect": [0.4, 0.2]}},
+          {"id": "free", "mass": 0.314, "position": [0, 0.18], "shape": {"rect": [0.1, 0.04]}}],
+        "springs": [
+          {"id": "coil", "kind": "coil", "from": "block", "to": "ground", "from_at": [0, -0.1], "to_at": [0, -0.2], "k": 1000},
+          {"id": "left", "kind": "bushing", "from": "ground", "to": "block", "at": [-0.2, -0.1], "kx": 1e4, "ky": 1e4},
+          {"id": "right", "kind": "bushing", "from": "ground", "to": "block", "at": [0.2, -0.1], "kx": 1e4, "ky": 1e4}],
+        "dampers": [{"id": "d", "kind": "coil", "from": "block", "to": "free", "from_at": [0, 0.1], "to_at": [0, 0.16], "c": 10}]}"#,
+    );
+    let a = Analysis::new(&m).unwrap();
+    let (m1, m2, k, c): (f64, f64, f64, f64) = (6.28, 0.314, 21000.0, 10.0);
+    let mut bounce = 0;
+    for i in 0..a.modes.len() {
+        if a.modes.rigid[i] {
+            continue;
+        }
+        let d = a.modes.damping[i];
+        let w = a.modes.omega[i];
+        if (w - (k / m1).sqrt()).abs() < 1e-6 * w {
+            // Newton on the cubic from i ω.
+            let p = |s: C64| (s * s * m1 + s * c + k) * (s * m2 + c) - s * (c * c);
+            let dp =
+                |s: C64| (s * 2.0 * m1 + c) * (s * m2 + c) + (s * s * m1 + s * c + k) * m2 - c * c;
+            let mut s = C64::new(0.0, w);
+            for _ in 0..50 {
+                s -= p(s) / dp(s);
+            }
+            let zeta = -s.re / s.norm();
+            assert!(
+                (d.ratio.unwrap() - zeta).abs() < 1e-9 * zeta,
+                "{d:?} vs ζ = {zeta}"
+            );
+            bounce += 1;
+        } else {
+            assert_eq!(d.ratio, Some(0.0), "mode {} at {w} rad/s: {d:?}", i + 1);
+        }
+    }
+    assert_eq!(bounce, 1);
+}
+
 /// With no QR iterations allowed, the EISPACK-style solver gives up on the absorber's 4 × 4
 /// state matrix and nalgebra's Schur takes over with the same eigenvalues; with neither, the
 /// analysis says the damped modes did not converge — while the response, which does not need

@@ -154,7 +154,17 @@ pub fn state_eigenvalues(
             a[(ne + i, ne + j)] = -c_hat[(i, j)];
         }
     }
-    matrix_eigenvalues(a, BUDGET.with(Cell::get))
+    // A backward-stable eigensolver gives the eigenvalues of a matrix within a few N ε |A| of
+    // this one: a real part that small is its rounding, not damping (a mode the dashpots
+    // hardly deform by rounding of its shape read ζ = 8.8e-35, which is 0), and is taken as 0.
+    let resolution = 4.0 * (a.nrows() as f64) * f64::EPSILON * a.amax();
+    let mut values = matrix_eigenvalues(a, BUDGET.with(Cell::get))?;
+    for l in &mut values {
+        if l.re.abs() <= resolution {
+            l.re = 0.0;
+        }
+    }
+    Ok(values)
 }
 
 /// The eigenvalues of a real square matrix: [`super::hqr`], else nalgebra's `Schur`, within
