@@ -167,11 +167,15 @@ pub fn ModelView(props: &Props) -> Html {
     // A part chosen by a click or a tap has its numbers come into view (on a phone they sit
     // under the model). Not one chosen by starting to drag it: scrolling the page under a
     // finger that is dragging moves the part by the scroll (0.9 m on a phone), and after the
-    // drag the student is looking at the model, not at its numbers.
+    // drag the student is looking at the model, not at its numbers. Nor one a tool has just
+    // added: on a phone that scrolled what was just drawn off the screen, while the student
+    // goes on building (the next bushing, the next spring) on the model.
     {
         let (inspector_ref, interaction) = (inspector_ref.clone(), interaction.clone());
+        let choosing = state.tool == Tool::Select;
         use_effect_with(state.selection, move |selection| {
             if selection.is_some()
+                && choosing
                 && !interaction.borrow().busy()
                 && let Some(el) = inspector_ref.cast::<web_sys::Element>()
                 && let Some(h) = web_sys::window()
