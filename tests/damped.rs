@@ -83,8 +83,8 @@ fn a_mode_no_dashpot_deforms_is_undamped_exactly() {
     let m = model(
         r#"{"format": "damperlab-model", "version": 1,
         "bodies": [
-          {"id": "block", "mass": 6.28, "position": [0, 0], "shape": {"rect": [0.4, 0.2]}},
-          {"id": "free", "mass": 0.314, "position": [0, 0.18], "shape": {"rect": [0.1, 0.04]}}],
+          {"id": "block", "mass": 6.0, "position": [0, 0], "shape": {"rect": [0.4, 0.2]}},
+          {"id": "free", "mass": 0.3, "position": [0, 0.18], "shape": {"rect": [0.1, 0.04]}}],
         "springs": [
           {"id": "coil", "kind": "coil", "from": "block", "to": "ground", "from_at": [0, -0.1], "to_at": [0, -0.2], "k": 1000},
           {"id": "left", "kind": "bushing", "from": "ground", "to": "block", "at": [-0.2, -0.1], "kx": 1e4, "ky": 1e4},
@@ -92,7 +92,7 @@ fn a_mode_no_dashpot_deforms_is_undamped_exactly() {
         "dampers": [{"id": "d", "kind": "coil", "from": "block", "to": "free", "from_at": [0, 0.1], "to_at": [0, 0.16], "c": 10}]}"#,
     );
     let a = Analysis::new(&m).unwrap();
-    let (m1, m2, k, c): (f64, f64, f64, f64) = (6.28, 0.314, 21000.0, 10.0);
+    let (m1, m2, k, c): (f64, f64, f64, f64) = (6.0, 0.3, 21000.0, 10.0);
     let mut bounce = 0;
     for i in 0..a.modes.len() {
         if a.modes.rigid[i] {

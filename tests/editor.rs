@@ -758,7 +758,11 @@ fn present_mode_refuses_every_edit() {
     }
     // The new model is refused with the reason, not silently.
     let t = apply(&s, Action::NewModel);
-    assert!(t.status.as_deref().is_some_and(|m| m.contains("Unlock")), "{:?}", t.status);
+    assert!(
+        t.status.as_deref().is_some_and(|m| m.contains("Unlock")),
+        "{:?}",
+        t.status
+    );
     let t = apply(&s, Action::SetTool(Tool::Body));
     assert_eq!(t.tool, Tool::Select, "no tool but select while presenting");
     // Selecting still works.
@@ -1230,9 +1234,15 @@ fn a_resize_past_the_opposite_side_stops_short_of_it() {
     let Some(Shape::Rect([w, h])) = b.shape else {
         panic!("a rectangle: {:?}", b.shape)
     };
-    assert!((w - least).abs() < 1e-6 * least + 1e-9, "{w} m wide, {least} m is 8 px");
+    assert!(
+        (w - least).abs() < 1e-6 * least + 1e-9,
+        "{w} m wide, {least} m is 8 px"
+    );
     assert_eq!(h, 0.2);
-    assert!((b.position[0] - 0.5 * w + 0.15).abs() < 1e-9, "the left edge stays");
+    assert!(
+        (b.position[0] - 0.5 * w + 0.15).abs() < 1e-9,
+        "the left edge stays"
+    );
     // A circle's rim dragged onto its centre keeps a radius of 4 px.
     let s = edit(
         &new_model(),
@@ -1254,7 +1264,10 @@ fn a_resize_past_the_opposite_side_stops_short_of_it() {
     let Some(Shape::Circle(radius)) = r.state.file.bodies[0].shape else {
         panic!("a circle")
     };
-    assert!((radius - least).abs() < 1e-6 * least + 1e-9, "radius {radius}, 4 px is {least}");
+    assert!(
+        (radius - least).abs() < 1e-6 * least + 1e-9,
+        "radius {radius}, 4 px is {least}"
+    );
 }
 
 #[wasm_bindgen_test(unsupported = test)]
@@ -1287,6 +1300,17 @@ fn a_plate_mass_from_the_inspector_and_the_coil_formula() {
     // 79.3e9 · 1.6e-11 / (8 · 8e-6 · 8) = 1.2688 / 5.12e-4 = 2478.125 N/m.
     let k = edit::coil_stiffness(79.3e9, 2e-3, 20e-3, 8.0);
     assert!((k - 2478.125).abs() < 1e-9, "{k}");
+    assert_eq!(
+        edit::coil_from_wire(79.3e9, 2e-3, 20e-3, 8.0),
+        Ok((k, None))
+    );
+    // A wire thicker than its coil (30 mm typed for 3 mm) is no spring; a spring index D/d
+    // of 2 is wound rarely, and said so beside the stiffness.
+    let thick = edit::coil_from_wire(79.3e9, 30e-3, 20e-3, 8.0).unwrap_err();
+    assert!(thick.contains("d < D"), "{thick}");
+    let (_, note) = edit::coil_from_wire(79.3e9, 10e-3, 20e-3, 8.0).unwrap();
+    assert!(note.is_some_and(|n| n.starts_with("D/d = 2:")));
+    assert!(edit::coil_from_wire(79.3e9, 2e-3, 20e-3, 0.0).is_err());
 }
 
 #[wasm_bindgen_test(unsupported = test)]

@@ -307,6 +307,63 @@ fn derived_inertia_is_shown_and_made_explicit_by_an_edit() {
     assert!((inertia.value.number().unwrap() - 10.0 * 0.13 / 12.0).abs() < 1e-15);
 }
 
+/// A turned guide's motions are named as the frequency table names them, x' and y', and
+/// still set through the same keys.
+#[wasm_bindgen_test(unsupported = test)]
+fn a_turned_guide_names_its_axes_as_the_table_does() {
+    let (mut file, _) = damperlab::catalog::load("paper-block").unwrap();
+    let labels = |file: &damperlab::model::ModelFile| {
+        let model = damperlab::model::Model::check(file).unwrap();
+        field_specs(file, &model, Target::Body(0))
+            .into_iter()
+            .filter(|s| s.key.starts_with("free."))
+            .map(|s| s.label)
+            .collect::<Vec<_>>()
+    };
+    assert_eq!(labels(&file), ["moves along x", "moves along y", "rotates"]);
+    file.bodies[0].guide = Some(vec![damperlab::model::Axis::X, damperlab::model::Axis::Y]);
+    file.bodies[0].guide_angle_deg = Some(30.0);
+    assert_eq!(
+        labels(&file),
+        ["moves along x'", "moves along y'", "rotates"]
+    );
+    let model = damperlab::model::Model::check(&file).unwrap();
+    let table = damperlab::solver::DofMap::new(&model.bodies);
+    assert!(
+        table.names().iter().any(|n| n.ends_with("x'")),
+        "{:?}",
+        table.names()
+    );
+    let mut off = file.clone();
+    apply(&mut off, &model, Target::Body(0), "free.x", "false").unwrap();
+    assert_eq!(off.bodies[0].guide, Some(vec![damperlab::model::Axis::Y]));
+}
+
+/// An output edited in the properties panel into a copy of another is refused, as the
+/// output tool and the add-output form refuse one.
+#[wasm_bindgen_test(unsupported = test)]
+fn an_output_edited_into_another_is_refused() {
+    let (file, model) = damperlab::catalog::load("paper-block-damper").unwrap();
+    // The damper's output moved onto the block's top, along y: the block-top output.
+    let mut edited = file.clone();
+    apply(&mut edited, &model, Target::Output(1), "body", "block").unwrap();
+    let model = damperlab::model::Model::check(&edited).unwrap();
+    apply(&mut edited, &model, Target::Output(1), "at.x", "0").unwrap();
+    let model = damperlab::model::Model::check(&edited).unwrap();
+    let mut copy = edited.clone();
+    assert_eq!(
+        apply(&mut copy, &model, Target::Output(1), "at.y", "0.1"),
+        Err("the chart already shows block y at that point".to_owned())
+    );
+    // The same value written to the output it came from is no copy.
+    let mut same = file.clone();
+    let (_, model) = damperlab::catalog::load("paper-block-damper").unwrap();
+    assert_eq!(
+        apply(&mut same, &model, Target::Output(0), "at.y", "0.1"),
+        Ok(())
+    );
+}
+
 #[wasm_bindgen_test(unsupported = test)]
 fn numbers_as_typed() {
     assert_eq!(parse_number(" 1.5e3 "), Ok(1500.0));

@@ -173,6 +173,30 @@ pub fn coil_stiffness(g: f64, d: f64, coil: f64, n: f64) -> f64 {
     g * d.powi(4) / (8.0 * coil.powi(3) * n)
 }
 
+/// A coil spring's stiffness from its wire, as [`coil_stiffness`], with the spring's own
+/// checks: every value > 0, and a wire thinner than the coil it is wound into (d < D); a note
+/// beside the result when the spring index D/d is outside the 4 to 12 that springs are wound
+/// with (a likely typo, such as 30 mm for 3 mm).
+pub fn coil_from_wire(g: f64, d: f64, coil: f64, n: f64) -> Result<(f64, Option<String>), String> {
+    if !(g > 0.0 && d > 0.0 && coil > 0.0 && n > 0.0) {
+        return Err("every value must be > 0".to_owned());
+    }
+    if d >= coil {
+        return Err(
+            "the wire must be thinner than the coil it is wound into: d < D (D is the coil's mean diameter)"
+                .to_owned(),
+        );
+    }
+    let index = coil / d;
+    let note = (!(4.0..=12.0).contains(&index)).then(|| {
+        format!(
+            "D/d = {}: springs are wound with D/d from about 4 to 12; check d and D",
+            round_sig(index, 3)
+        )
+    });
+    Ok((coil_stiffness(g, d, coil, n), note))
+}
+
 /// Whether body `j` of `file` covers model point `p`; a body without an outline covers the
 /// disc of radius `pick` around its centre.
 pub fn body_covers(file: &ModelFile, j: usize, p: [f64; 2], pick: f64) -> bool {
@@ -828,15 +852,28 @@ fn add_output(
         label: None,
     };
     let analysis = file.analysis.get_or_insert_with(AnalysisFile::default);
-    let same = |o: &OutputFile| o.body == output.body && o.axis == output.axis && o.at == output.at;
-    if analysis.outputs.iter().any(same) {
+    shown_already(&analysis.outputs, &output, None)?;
+    analysis.outputs.push(output);
+    Ok(())
+}
+
+/// Refuses `output` when another of `outputs` (but the one at `except`, which it replaces) is
+/// the same body, point and axis: the chart would draw one curve twice.
+pub(crate) fn shown_already(
+    outputs: &[OutputFile],
+    output: &OutputFile,
+    except: Option<usize>,
+) -> Result<(), String> {
+    let same = |(i, o): (usize, &OutputFile)| {
+        Some(i) != except && o.body == output.body && o.axis == output.axis && o.at == output.at
+    };
+    if outputs.iter().enumerate().any(same) {
         return Err(format!(
             "the chart already shows {} {} at that point",
-            id,
-            axis.name()
+            output.body,
+            output.axis.name()
         ));
     }
-    analysis.outputs.push(output);
     Ok(())
 }
 

@@ -7,7 +7,7 @@ use yew::prelude::*;
 
 use super::StateHandle;
 use super::fields::Fields;
-use crate::doc::edit::{PLATE_THICKNESS_M, STEEL_DENSITY, coil_stiffness, plate_mass};
+use crate::doc::edit::{PLATE_THICKNESS_M, STEEL_DENSITY, coil_from_wire, plate_mass};
 use crate::doc::fields::{parse_number, title};
 use crate::doc::{Action, Edit, Target};
 use crate::draw::format::{sig, with_unit};
@@ -102,15 +102,18 @@ fn WireCalculator(props: &CoilCalcProps) -> Html {
     let coil = use_state(|| "20".to_owned());
     let n = use_state(|| "8".to_owned());
     let read = [&g, &d, &coil, &n].map(|v| parse_number(v));
-    let result = match read {
-        [Ok(g), Ok(d), Ok(c), Ok(n)] if g > 0.0 && d > 0.0 && c > 0.0 && n > 0.0 => {
-            Ok(coil_stiffness(g * 1e9, d * 1e-3, c * 1e-3, n))
-        }
-        [Ok(_), Ok(_), Ok(_), Ok(_)] => Err("every value must be > 0".to_owned()),
-        [a, b, c, e] => Err([a, b, c, e]
-            .into_iter()
-            .find_map(Result::err)
-            .unwrap_or_default()),
+    let (result, note) = match read {
+        [Ok(g), Ok(d), Ok(c), Ok(n)] => match coil_from_wire(g * 1e9, d * 1e-3, c * 1e-3, n) {
+            Ok((k, note)) => (Ok(k), note),
+            Err(e) => (Err(e), None),
+        },
+        [a, b, c, e] => (
+            Err([a, b, c, e]
+                .into_iter()
+                .find_map(Result::err)
+                .unwrap_or_default()),
+            None,
+        ),
     };
     let apply = {
         let state = state.clone();
@@ -139,6 +142,9 @@ fn WireCalculator(props: &CoilCalcProps) -> Html {
                     Err(e) => e.clone(),
                 } }
             </p>
+            if let Some(note) = note {
+                <p class="small calc-note" id="wire-note">{ note }</p>
+            }
             <button type="button" class="button" onclick={apply} disabled={result.is_err() || state.present}>{ "Use this stiffness" }</button>
         </details>
     }

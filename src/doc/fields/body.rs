@@ -59,6 +59,16 @@ fn is_rect(b: &BodyFile) -> bool {
     matches!(b.shape, Some(Shape::Rect(_)))
 }
 
+/// Whether the body's guide is turned, so that its axes are x', y' (the model's reading of
+/// the angle: no guide, no turn).
+fn turned(b: &BodyFile) -> bool {
+    b.guide.is_some() && b.guide_angle_deg.is_some_and(|a| a != 0.0)
+}
+
+fn square(b: &BodyFile) -> bool {
+    !turned(b)
+}
+
 fn is_circle(b: &BodyFile) -> bool {
     matches!(b.shape, Some(Shape::Circle(_)))
 }
@@ -208,11 +218,24 @@ pub(crate) const FIELDS: &[Field<BodyFile>] = &[
             set: |b, v, _| b.shape = Some(Shape::Circle(v)),
         },
     },
+    // Along the guide's turned axes x', y' when it has an angle (the frequency table names
+    // them so too): one entry each way, the same key, whichever applies.
     Field {
         key: "free.x",
         label: "moves along x",
         unit: "",
-        applies: always,
+        applies: square,
+        derived: never,
+        access: Access::Flag {
+            get: |b| free(b, Axis::X),
+            set: |b, on, _| set_free(b, Axis::X, on),
+        },
+    },
+    Field {
+        key: "free.x",
+        label: "moves along x'",
+        unit: "",
+        applies: turned,
         derived: never,
         access: Access::Flag {
             get: |b| free(b, Axis::X),
@@ -223,7 +246,18 @@ pub(crate) const FIELDS: &[Field<BodyFile>] = &[
         key: "free.y",
         label: "moves along y",
         unit: "",
-        applies: always,
+        applies: square,
+        derived: never,
+        access: Access::Flag {
+            get: |b| free(b, Axis::Y),
+            set: |b, on, _| set_free(b, Axis::Y, on),
+        },
+    },
+    Field {
+        key: "free.y",
+        label: "moves along y'",
+        unit: "",
+        applies: turned,
         derived: never,
         access: Access::Flag {
             get: |b| free(b, Axis::Y),

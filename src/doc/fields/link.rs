@@ -17,10 +17,19 @@ fn ends(ctx: &Ctx) -> Vec<(String, String)> {
         .collect()
 }
 
-fn kinds(_: &Ctx) -> Vec<(String, String)> {
+fn spring_kinds(_: &Ctx) -> Vec<(String, String)> {
     vec![
         ("bushing".to_owned(), "bushing (at a point)".to_owned()),
         ("coil".to_owned(), "coil (between two points)".to_owned()),
+    ]
+}
+
+/// A dashpot's kinds, in the words of dashpots: the format's `coil` is an axial dashpot (no
+/// coil in it).
+fn dashpot_kinds(_: &Ctx) -> Vec<(String, String)> {
+    vec![
+        ("bushing".to_owned(), "bushing (at a point)".to_owned()),
+        ("coil".to_owned(), "axial (between two points)".to_owned()),
     ]
 }
 
@@ -40,7 +49,7 @@ fn coil_length(ctx: &Ctx) -> f64 {
 }
 
 macro_rules! link_table {
-    ($name:ident, $ty:ty, $what:literal, [$vx:ident, $vy:ident, $vr:ident, $axial:ident],
+    ($name:ident, $ty:ty, $what:literal, $kinds:ident, [$vx:ident, $vy:ident, $vr:ident, $axial:ident],
      [$ux:literal, $ur:literal]) => {
         pub(crate) const $name: &[Field<$ty>] = &[
             Field {
@@ -50,7 +59,7 @@ macro_rules! link_table {
                 applies: always,
                 derived: never,
                 access: Access::Choice {
-                    options: kinds,
+                    options: $kinds,
                     get: |l| l.kind.name().to_owned(),
                     set: |l, v, ctx| {
                         match (l.kind, v) {
@@ -245,6 +254,7 @@ link_table!(
     SPRING_FIELDS,
     SpringFile,
     "stiffness",
+    spring_kinds,
     [kx, ky, kr, k],
     ["N/m", "N·m/rad"]
 );
@@ -252,6 +262,7 @@ link_table!(
     DASHPOT_FIELDS,
     DashpotFile,
     "damping",
+    dashpot_kinds,
     [cx, cy, cr, c],
     ["N·s/m", "N·m·s/rad"]
 );

@@ -218,7 +218,10 @@ pub fn title(file: &ModelFile, target: Target) -> Option<String> {
         }
         Target::Dashpot(i) => {
             let d = file.dashpots.get(i)?;
-            format!("{} dashpot “{}”", capital(d.kind.name()), d.id)
+            match d.kind {
+                crate::model::LinkKind::Bushing => format!("Bushing dashpot “{}”", d.id),
+                crate::model::LinkKind::Coil => format!("Dashpot “{}”", d.id),
+            }
         }
         Target::Load(i) => {
             let l = file.loads.get(i)?;
@@ -229,14 +232,6 @@ pub fn title(file: &ModelFile, target: Target) -> Option<String> {
         Target::Rayleigh => "Rayleigh damping C = αM + βK".to_owned(),
         Target::Analysis => "Frequency range".to_owned(),
     })
-}
-
-/// The first letter in upper case (of an ASCII word: a link kind).
-fn capital(s: &str) -> String {
-    let mut c = s.chars();
-    c.next()
-        .map(|f| std::iter::once(f.to_ascii_uppercase()).chain(c).collect())
-        .unwrap_or_default()
 }
 
 /// The editable fields of a target, in panel order. `model` is the checked form of `file`.
@@ -325,7 +320,10 @@ pub fn apply(
                 .as_mut()
                 .and_then(|a| a.outputs.get_mut(i))
                 .ok_or("no such output")?;
-            write_to(sections::OUTPUT_FIELDS, o, key, text, &ctx(i))
+            write_to(sections::OUTPUT_FIELDS, o, key, text, &ctx(i))?;
+            let changed = o.clone();
+            let outputs = file.analysis.as_ref().map_or(&[][..], |a| &a.outputs[..]);
+            super::edit::shown_already(outputs, &changed, Some(i))
         }
         Target::Model => write_to(sections::MODEL_FIELDS, file, key, text, &ctx(0)),
         Target::Rayleigh => {
