@@ -400,6 +400,8 @@ test("present mode: the view pans and selects, nothing moves", async () => {
   assert.equal(await page.isDisabled("#field-body0-mass"), true, "fields are locked");
   await page.keyboard.press("Delete");
   assert.deepEqual(await model(page), before);
+  // One click on "New model" must not empty the presented model.
+  assert.equal(await page.isDisabled("#new-model"), true, "New model is locked too");
   await page.screenshot({ path: join(SHOTS, "15-present-mode.png") });
   await page.click("#present");
 });
@@ -441,6 +443,45 @@ test("focus stays in a field after Enter and Tab; relative values are accepted",
   await page.locator("#model-canvas").focus();
   await page.keyboard.press("Control+z");
   await page.waitForFunction(() => JSON.parse(window.__damperlab.model()).springs[0].ky === 7100);
+});
+
+test("Escape in a field takes back what was typed; Ctrl+Z after Enter undoes the edit", async () => {
+  const { page } = await open(context, server.url);
+  const before = await model(page);
+  await page.click("#part-body0");
+  const mass = page.locator("#field-body0-mass");
+  await mass.fill("99");
+  await mass.press("Escape");
+  assert.equal(await mass.inputValue(), "10", "the field shows the model's value again");
+  assert.equal(await page.evaluate(() => document.activeElement.id), "field-body0-mass", "focus stays in the field");
+  assert.equal(await page.isDisabled("#undo"), true, "no undo step");
+  // A second Escape, with nothing typed, goes on to the page: the part closes, and nothing
+  // typed before is saved as the field goes.
+  await mass.press("Escape");
+  await page.waitForFunction(() => !document.querySelector("#field-body0-mass"));
+  assert.deepEqual(await model(page), before);
+  // A refused value's text is taken back too, with its message.
+  await page.click("#part-body0");
+  await mass.fill("abc");
+  await mass.press("Enter");
+  await page.waitForSelector("#field-body0-mass-error");
+  await mass.press("Escape");
+  await page.waitForFunction(() => !document.querySelector("#field-body0-mass-error"));
+  assert.equal(await mass.inputValue(), "10");
+  // After Enter the value is the model's: Ctrl+Z in the field undoes it (not the field's text
+  // alone, which left the table on the new value), and Ctrl+Shift+Z redoes it.
+  await mass.fill("12");
+  await mass.press("Enter");
+  await page.waitForFunction(() => JSON.parse(window.__damperlab.model()).bodies[0].mass === 12);
+  await mass.press("Control+z");
+  await page.waitForFunction(() => JSON.parse(window.__damperlab.model()).bodies[0].mass === 10);
+  assert.equal(await mass.inputValue(), "10");
+  await mass.press("Control+Shift+z");
+  await page.waitForFunction(() => JSON.parse(window.__damperlab.model()).bodies[0].mass === 12);
+  // While a value is being typed, Ctrl+Z is the field's own.
+  await mass.fill("13");
+  await mass.press("Control+z");
+  assert.equal((await model(page)).bodies[0].mass, 12);
 });
 
 test("keys: tools, nudging the selection, and modifiers left to the browser", async () => {
@@ -487,6 +528,15 @@ test("on a phone, dragging a part by touch moves it with the finger and the page
     assert.ok(Math.abs(m.bodies[0].position[0] - 0.05) <= 0.011 && Math.abs(m.bodies[0].position[1]) < 1e-9,
       `moved to ${m.bodies[0].position}`);
     await page.screenshot({ path: join(SHOTS, "14-touch-phone.png") });
+    // A body drawn with the Body tool stays in sight: its numbers are not scrolled to (the
+    // student goes on building on the model).
+    await page.click('[data-tool="body"]');
+    await page.locator("#model-canvas").scrollIntoViewIfNeeded();
+    const at = await page.evaluate(() => window.scrollY);
+    await touchDrag(page, [-0.1, 0.25], [0.0, 0.3]);
+    await page.waitForFunction((n) => JSON.parse(window.__damperlab.model()).bodies.length === n + 1, m.bodies.length);
+    await page.waitForTimeout(200);
+    assert.equal(await page.evaluate(() => window.scrollY), at, "adding a body scrolled the page");
     assert.deepEqual(errors, []);
   } finally {
     await ctx.close();
