@@ -1451,3 +1451,20 @@ fn a_block_on_one_bushing_is_said_to_be_partly_held() {
         "{advice}"
     );
 }
+
+/// The pointer's read-out is in plain decimals to the view's pixel: 500 px/m reads to the
+/// millimetre, and a pointer a pixel off the axis reads 0 rather than -4e-4.
+#[wasm_bindgen_test(unsupported = test)]
+fn coordinates_read_to_the_pixel_in_plain_decimals() {
+    use damperlab::draw::interaction::coordinates;
+    assert_eq!(coordinates([-4e-4, 0.1], 500.0), "x 0 m, y 0.1 m");
+    assert_eq!(
+        coordinates([-5.642e-4, 0.125], 500.0),
+        "x -0.001 m, y 0.125 m"
+    );
+    assert_eq!(
+        coordinates([1.234567, -2.0], 20_000.0),
+        "x 1.23457 m, y -2 m"
+    );
+    assert_eq!(coordinates([12.6, 3.0], 0.5), "x 13 m, y 3 m");
+}

@@ -181,8 +181,29 @@ fn mid(a: [f64; 2], b: [f64; 2]) -> [f64; 2] {
 }
 
 /// "x 0.15 m, y 0.1 m".
-fn coordinates(p: [f64; 2]) -> String {
-    format!("x {} m, y {} m", sig(p[0], 4), sig(p[1], 4))
+/// "x 0.125 m, y -0.04 m": a model point to the view's resolution (`scale` px/m: the
+/// decimals of one pixel), in plain decimals; the pointer a pixel off the axis reads 0, not
+/// -5.642e-4.
+pub fn coordinates(p: [f64; 2], scale: f64) -> String {
+    let decimals = if scale.is_finite() && scale > 1.0 {
+        (scale.log10().ceil() as usize).min(9)
+    } else {
+        0
+    };
+    let shown = |v: f64| {
+        let s = format!("{v:.decimals$}");
+        let s = if s.contains('.') {
+            s.trim_end_matches('0').trim_end_matches('.')
+        } else {
+            &s
+        };
+        if s == "-0" {
+            "0".to_owned()
+        } else {
+            s.to_owned()
+        }
+    };
+    format!("x {} m, y {} m", shown(p[0]), shown(p[1]))
 }
 
 /// "0.25 m at 30°".
@@ -347,7 +368,7 @@ impl Interaction {
             } if pointer == p.id => {
                 let (edit, point) = self.drag_edit(dragged, start, world, &features, p, cx);
                 out.push(Out::Act(Action::Preview(edit)));
-                let label = Some((drag_label(dragged, point), point));
+                let label = Some((drag_label(dragged, point, cx.view.scale), point));
                 State::Editing {
                     pointer,
                     dragged,
@@ -490,7 +511,7 @@ impl Interaction {
             dragged,
             start,
             features,
-            label: Some((drag_label(dragged, point), point)),
+            label: Some((drag_label(dragged, point, cx.view.scale), point)),
         }
     }
 
@@ -839,12 +860,12 @@ fn turn_centre(cx: &Context, handle: Handle) -> [f64; 2] {
     .unwrap_or_default()
 }
 
-fn drag_label(dragged: Dragged, point: [f64; 2]) -> String {
+fn drag_label(dragged: Dragged, point: [f64; 2], scale: f64) -> String {
     match dragged {
         Dragged::Body { anchor, .. } => {
             format!(
                 "{} (moved {})",
-                coordinates(point),
+                coordinates(point, scale),
                 length_angle(anchor, point)
             )
         }
@@ -858,11 +879,11 @@ fn drag_label(dragged: Dragged, point: [f64; 2]) -> String {
         Dragged::Handle { anchor, .. } => {
             format!(
                 "{} (moved {})",
-                coordinates(point),
+                coordinates(point, scale),
                 length_angle(anchor, point)
             )
         }
-        Dragged::Link { .. } => coordinates(point),
+        Dragged::Link { .. } => coordinates(point, scale),
     }
 }
 

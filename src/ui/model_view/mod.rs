@@ -377,10 +377,8 @@ pub fn ModelView(props: &Props) -> Html {
                 };
                 if let Some(el) = coords_ref.cast::<HtmlElement>() {
                     let w = view.to_world(ptr.at);
-                    el.set_text_content(Some(&format!(
-                        "x {} m, y {} m",
-                        crate::draw::format::sig(w[0], 4),
-                        crate::draw::format::sig(w[1], 4)
+                    el.set_text_content(Some(&crate::draw::interaction::coordinates(
+                        w, view.scale,
                     )));
                 }
                 method(&mut interaction.borrow_mut(), ptr, &cx)
