@@ -1468,3 +1468,56 @@ fn coordinates_read_to_the_pixel_in_plain_decimals() {
     );
     assert_eq!(coordinates([12.6, 3.0], 0.5), "x 13 m, y 3 m");
 }
+
+/// A refused field says what is wrong in the words of the panel, not the file's location
+/// (`bodies[1] ("damper"): …`), since the field it is shown under names the part.
+#[wasm_bindgen_test(unsupported = test)]
+fn a_refused_field_speaks_of_the_part_not_of_the_file() {
+    let s = AppState::initial();
+    for (target, key, text) in [
+        (Target::Body(0), "id", "damper"),
+        (Target::Body(0), "shape.w", "-0.3"),
+        (Target::Body(1), "free.y", "false"),
+    ] {
+        let mut t = apply(&s, Action::Select(Some(target)));
+        if key == "free.y" {
+            // The damper moves along y only: unticking y leaves it no motion.
+            t = apply(
+                &t,
+                Action::Edit {
+                    target,
+                    key: "free.x".into(),
+                    text: "false".into(),
+                },
+            );
+            t = apply(
+                &t,
+                Action::Edit {
+                    target,
+                    key: "free.rz".into(),
+                    text: "false".into(),
+                },
+            );
+        }
+        let t = apply(
+            &t,
+            Action::Edit {
+                target,
+                key: key.into(),
+                text: text.into(),
+            },
+        );
+        let e = t
+            .edit_error
+            .as_ref()
+            .unwrap_or_else(|| panic!("{key} = {text} refused"));
+        assert!(!e.message.contains("bodies["), "{key}: {}", e.message);
+        if key == "id" {
+            assert_eq!(
+                e.message,
+                "duplicate id \"damper\": another body already has it"
+            );
+        }
+        assert!(!e.message.is_empty());
+    }
+}

@@ -938,18 +938,43 @@ fn remap_hidden(old: &Model, new: &Model, hidden: &[usize]) -> Vec<usize> {
 /// checker found one, else the first issue with its location.
 pub fn message_for(e: &ModelError, target: Target, key: &str) -> String {
     let field = key.split('.').next().unwrap_or(key);
-    let here = |issue: &&crate::model::Issue| {
+    let same_place = |issue: &&crate::model::Issue| {
         let l = &issue.location;
-        let same_place = match (target.collection(), &l.element, target.section()) {
+        match (target.collection(), &l.element, target.section()) {
             (Some((c, i)), Some((c2, i2, _)), _) => c == *c2 && i == *i2,
             (None, None, Some(s)) => l.section == Some(s),
             _ => false,
-        };
-        same_place && l.field.as_deref().is_some_and(|f| f == field || f == key)
+        }
     };
-    match e.issues.iter().find(here) {
-        Some(issue) => issue.message.clone(),
-        None => e.first().to_string(),
+    let same_field = |issue: &&crate::model::Issue| {
+        same_place(issue)
+            && issue
+                .location
+                .field
+                .as_deref()
+                .is_some_and(|f| f == field || f == key)
+    };
+    // The field's own problem, else another of its element's (unticking a body's last motion
+    // is its guide's problem), both without the file's location: the field is beside them.
+    // A renamed id that another part has is reported at that part, in words that name the id;
+    // any other problem elsewhere names its part by its id.
+    let id_taken =
+        |issue: &&crate::model::Issue| key == "id" && issue.location.field.as_deref() == Some("id");
+    if let Some(issue) = e.issues.iter().find(id_taken) {
+        return issue.message.clone();
+    }
+    if let Some(issue) = e
+        .issues
+        .iter()
+        .find(same_field)
+        .or_else(|| e.issues.iter().find(same_place))
+    {
+        return issue.message.clone();
+    }
+    let first = e.first();
+    match &first.location.element {
+        Some((_, _, Some(id))) => format!("“{id}”: {}", first.message),
+        _ => first.to_string(),
     }
 }
 
