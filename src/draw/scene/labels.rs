@@ -160,11 +160,16 @@ fn candidates(style: Style) -> &'static [(f64, f64, Align)] {
 pub fn place(scene: &mut Scene, text_px: f64, size: [f64; 2]) {
     // Every load and output symbol is an obstacle, a label's own marker too: it sits beside
     // its marker, not on it.
+    // So is the scale bar in its corner, with its length: a bushing's share beside it was
+    // printed over it.
     let mut taken: Vec<Rect> = scene
         .items
         .iter()
-        .filter(|item| matches!(item.style, Style::Load | Style::Output))
-        .filter_map(|item| ink_box(&item.prim))
+        .filter(|item| matches!(item.style, Style::Load | Style::Output | Style::ScaleBar))
+        .filter_map(|item| match &item.prim {
+            Prim::Text { at, text, align } => Some(text_box(*at, text, *align, text_px)),
+            prim => ink_box(prim),
+        })
         .collect();
     let strokes: Vec<Stroke> = scene
         .items
@@ -311,6 +316,58 @@ mod tests {
             unreachable!()
         };
         assert_eq!((*align, at[0] > 100.0), (Align::Left, true));
+    }
+
+    #[test]
+    fn a_share_label_keeps_off_the_scale_bar() {
+        // A bushing's share anchored just above the scale bar's length in the bottom-left
+        // corner (400 × 300 view): its first choice (right and up) would print over "0.05 m".
+        let bar = Item::new(
+            Prim::Polyline(vec![
+                [16.0, 279.0],
+                [16.0, 284.0],
+                [60.0, 284.0],
+                [60.0, 279.0],
+            ]),
+            Style::ScaleBar,
+        );
+        let length = Item::new(
+            Prim::Text {
+                at: [66.0, 283.0],
+                text: "0.05 m".to_owned(),
+                align: Align::Left,
+            },
+            Style::ScaleBar,
+        );
+        let share = Item::new(
+            Prim::Text {
+                at: [62.0, 285.0],
+                text: "13 %".to_owned(),
+                align: Align::Left,
+            },
+            Style::ShareLabel,
+        );
+        let mut scene = Scene {
+            items: vec![bar, length.clone(), share],
+            text_px: 12.0,
+        };
+        place(&mut scene, 12.0, [400.0, 300.0]);
+        let Prim::Text { at, text, align } = &scene.items[2].prim else {
+            unreachable!()
+        };
+        let placed = text_box(*at, text, *align, font_px(Style::ShareLabel, 12.0));
+        let Prim::Text { at, text, align } = &length.prim else {
+            unreachable!()
+        };
+        let bar_text = text_box(*at, text, *align, 12.0);
+        assert!(
+            !overlaps(&placed, &bar_text),
+            "{placed:?} over {bar_text:?}"
+        );
+        assert!(
+            !overlaps(&placed, &[15.0, 278.0, 61.0, 285.0]),
+            "{placed:?} on the bar"
+        );
     }
 
     #[test]
