@@ -1521,3 +1521,53 @@ fn a_refused_field_speaks_of_the_part_not_of_the_file() {
         assert!(!e.message.is_empty());
     }
 }
+
+/// A guide's turn handle sits out past its body's outline, beyond a finger's reach of every
+/// grip: on the small damper (0.06 m across, about 50 px) its arm of 34 px ended on the
+/// right edge's grip.
+#[wasm_bindgen_test(unsupported = test)]
+fn a_guides_turn_handle_is_clear_of_the_grips() {
+    for angle_deg in [0.0, 30.0, 90.0, 135.0] {
+        let s = edit(
+            &AppState::initial(),
+            Edit::SetGuide {
+                body: 1,
+                free: [true, true, false],
+                angle_deg,
+            },
+        );
+        let s = apply(&s, Action::Select(Some(Target::Body(1))));
+        let r = Rig::new(s);
+        let centre = |p: &damperlab::draw::scene::Prim| match p {
+            damperlab::draw::scene::Prim::Circle { centre, .. } => *centre,
+            damperlab::draw::scene::Prim::Polygon(v) => [
+                v.iter().map(|q| q[0]).sum::<f64>() / v.len() as f64,
+                v.iter().map(|q| q[1]).sum::<f64>() / v.len() as f64,
+            ],
+            other => panic!("a grip: {other:?}"),
+        };
+        let knob = r
+            .scene
+            .items
+            .iter()
+            .filter(|i| i.handle == Some(Handle::Turn(Target::Body(1))))
+            .last()
+            .map(|i| centre(&i.prim))
+            .expect("a turn handle");
+        let grips: Vec<[f64; 2]> = r
+            .scene
+            .items
+            .iter()
+            .filter(|i| matches!(i.handle, Some(Handle::Resize(1, _))))
+            .map(|i| centre(&i.prim))
+            .collect();
+        assert_eq!(grips.len(), 8);
+        for g in grips {
+            let d = (knob[0] - g[0]).hypot(knob[1] - g[1]);
+            assert!(
+                d > scene::TOUCH_TOLERANCE + scene::HANDLE_PX,
+                "{angle_deg}°: {d} px from a grip"
+            );
+        }
+    }
+}

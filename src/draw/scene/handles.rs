@@ -23,12 +23,13 @@ fn square(c: [f64; 2]) -> Prim {
     ])
 }
 
-fn turn(at: [f64; 2], angle: f64, view: &ViewTransform) -> Vec<Prim> {
+/// How far past a body's outline a guide's turn handle sits (CSS px): farther than a finger's
+/// reach ([`super::TOUCH_TOLERANCE`]) from the grip on the outline it points across.
+const TURN_CLEAR_PX: f64 = 28.0;
+
+fn turn(at: [f64; 2], angle: f64, arm: f64, view: &ViewTransform) -> Vec<Prim> {
     let p = view.to_screen(at);
-    let end = [
-        p[0] + TURN_ARM_PX * angle.cos(),
-        p[1] - TURN_ARM_PX * angle.sin(),
-    ];
+    let end = [p[0] + arm * angle.cos(), p[1] - arm * angle.sin()];
     vec![
         Prim::Polyline(vec![p, end]),
         Prim::Circle {
@@ -80,7 +81,17 @@ pub fn handles(
             }
             if b.guide.is_some() {
                 let angle = b.guide_angle_deg.unwrap_or(0.0).to_radians();
-                for prim in turn(c, angle, view) {
+                // Out past the outline along the guide, clear of its grips and its name (on a
+                // small body the arm's end sat on the edge's grip).
+                let reach = match b.shape {
+                    Some(Shape::Rect([w, h])) => {
+                        0.5 * (w * angle.cos().abs() + h * angle.sin().abs())
+                    }
+                    Some(Shape::Circle(r)) => r,
+                    None => 0.0,
+                } * view.scale;
+                let arm = TURN_ARM_PX.max(reach + TURN_CLEAR_PX);
+                for prim in turn(c, angle, arm, view) {
                     out.push((Handle::Turn(target), prim));
                 }
             }
@@ -100,7 +111,7 @@ pub fn handles(
             match kind {
                 LinkKind::Bushing => {
                     let at = at.unwrap_or_default();
-                    for prim in turn(at, angle.unwrap_or(0.0).to_radians(), view) {
+                    for prim in turn(at, angle.unwrap_or(0.0).to_radians(), TURN_ARM_PX, view) {
                         out.push((Handle::Turn(target), prim));
                     }
                     out.push((
