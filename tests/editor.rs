@@ -1550,8 +1550,7 @@ fn a_guides_turn_handle_is_clear_of_the_grips() {
             .scene
             .items
             .iter()
-            .filter(|i| i.handle == Some(Handle::Turn(Target::Body(1))))
-            .last()
+            .rfind(|i| i.handle == Some(Handle::Turn(Target::Body(1))))
             .map(|i| centre(&i.prim))
             .expect("a turn handle");
         let grips: Vec<[f64; 2]> = r
