@@ -41,6 +41,8 @@ test("a shared link opens the same page in a fresh browser, and the QR code read
   const link = await page.locator("#share-link").inputValue();
   assert.match(link, /#m1\.[A-Za-z0-9_-]+/);
   assert.match(await page.locator("#share-length").textContent(), new RegExp(`${link.length} characters`));
+  // The link in text under the code, as well as in the field to copy.
+  assert.equal(await page.locator("#share-link-text").textContent(), link);
   await page.locator("#share-panel").screenshot({ path: join(SHOTS, "20-share-panel.png") });
   // With its description the symbol is too dense for a lecture hall, and the panel says what
   // would help; without it, the link is shorter (jsQR reads symbols up to about version 20).
@@ -98,6 +100,17 @@ test("an unchanged built-in model gets a short link", async () => {
   const link = await page.locator("#share-link").inputValue();
   assert.match(link, /#example=paper-block-damper(&|$)/);
   assert.ok(link.length < 120, link);
+  // Without its description the link would carry the whole model: not offered.
+  assert.equal(await page.locator("#share-without-description").count(), 0);
+  // Where the page may not use the clipboard (plain http), Copy selects the link and says so.
+  await page.evaluate(() => Object.defineProperty(Navigator.prototype, "clipboard", { get: () => undefined, configurable: true }));
+  await page.click("#share-copy");
+  await page.waitForSelector("#share-copy-note");
+  assert.equal(await page.locator("#share-copy").textContent(), "Copy");
+  assert.equal(await page.evaluate(() => {
+    const f = document.querySelector("#share-link");
+    return f.value.slice(f.selectionStart, f.selectionEnd);
+  }), link);
 });
 
 test("a corrupted or too-new link says what is wrong, and the model the page had stays", async () => {
@@ -142,6 +155,18 @@ test("a corrupted or too-new link says what is wrong, and the model the page had
     // Editing the shared model does not overwrite the student's own.
     await p2.click("#part-body1");
     await p2.locator("#field-body1-mass").fill("0.7");
+    await p2.locator("#field-body1-mass").press("Enter");
+    await p2.waitForTimeout(700);
+    assert.match(await p2.evaluate(() => localStorage.getItem("damperlab.autosave")), /"mass":13/);
+    // A second link opened over the first keeps it too (it used to be taken for the student's
+    // own and stored in its place), and so does a third, a full one, edited.
+    await p2.evaluate(() => { location.hash = "example=two-dof-absorber"; });
+    await p2.waitForFunction(() => JSON.parse(window.__damperlab.model()).name !== "Vibration block with dynamic damper");
+    await p2.waitForSelector("#notice-back-to-own");
+    await p2.evaluate((g) => { location.hash = new URL(g).hash; }, good);
+    await p2.waitForFunction(() => JSON.parse(window.__damperlab.model()).bodies[0].mass === 11);
+    await p2.click("#part-body1");
+    await p2.locator("#field-body1-mass").fill("0.8");
     await p2.locator("#field-body1-mass").press("Enter");
     await p2.waitForTimeout(700);
     assert.match(await p2.evaluate(() => localStorage.getItem("damperlab.autosave")), /"mass":13/);
@@ -194,4 +219,30 @@ test("the embed mode in a sandboxed iframe shows the model view and the chart", 
   assert.equal(await frame.locator("#chart-canvas").isVisible(), true);
   await page.waitForTimeout(500);
   await page.screenshot({ path: join(SHOTS, "23-embed.png") });
+  // The frame of 900 × 420 holds both panels whole, without the run-up, and does not scroll.
+  const fit = await page.frames()[1].evaluate(() => ({
+    readout: document.querySelector("#chart-readout").getBoundingClientRect().bottom,
+    height: document.documentElement.scrollHeight,
+    runup: document.querySelector(".sweep") && document.querySelector(".sweep").offsetParent !== null,
+  }));
+  assert.ok(fit.readout <= 420 && fit.height <= 421, `the embed fits its frame: ${JSON.stringify(fit)}`);
+  assert.equal(fit.runup, false, "the run-up is the full page's");
+  // It shows the model; it is not an editor (no undo button there): a drag moves nothing.
+  const before = await page.frames()[1].evaluate(() => window.__damperlab.model());
+  const box = await frame.locator("#model-canvas").boundingBox();
+  const at = await page.frames()[1].evaluate(() => window.__damperlab.toClient(0, 0));
+  const f = await page.locator("#f").boundingBox();
+  await page.mouse.move(f.x + at.x, f.y + at.y);
+  await page.mouse.down();
+  await page.mouse.move(f.x + at.x + 40, f.y + at.y, { steps: 5 });
+  await page.mouse.up();
+  assert.ok(box.width > 0);
+  assert.equal(await page.frames()[1].evaluate(() => window.__damperlab.model()), before, "a drag in the embed moved the model");
+  // A damaged link in the frame keeps the embed's layout and says what is wrong.
+  await page.setContent(`<!DOCTYPE html><title>course</title>
+    <iframe id="f" sandbox="allow-scripts" width="900" height="420" src="${server.url}#m1.eNqrVkrOTFGyUlAqzs9NBQA&embed"></iframe>`);
+  const damaged = page.frameLocator("#f");
+  await damaged.locator("#chart-canvas").waitFor();
+  await damaged.locator(".notice").waitFor();
+  assert.equal(await damaged.locator(".top").isVisible(), false, "a damaged link showed the whole page in the frame");
 });

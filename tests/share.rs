@@ -239,9 +239,27 @@ fn fragments_without_a_model_flags_and_unknown_keys() {
     assert_eq!(link.view.mode, 2);
     let encoded = full.replacen("#m1.", "#m1%2E", 1);
     assert_identical(&carried(&encoded).file, &file);
+    // Encoded whole, separators too (`encodeURIComponent` of the fragment).
+    let link = decode("#example%3Dsdof%26mode%3D2%26embed").unwrap();
+    assert_eq!(link.model.unwrap().example, Some("sdof"));
+    assert_eq!(link.view.mode, 2);
+    assert!(link.embed);
+    let whole = format!(
+        "#{}",
+        full[1..]
+            .replace('.', "%2E")
+            .replace('&', "%26")
+            .replace('=', "%3D")
+    );
+    assert_identical(&carried(&format!("{whole}%26mode%3D1")).file, &file);
     // A lone or non-ASCII escape is kept as written (and read as what it is).
     assert!(decode("#flag%&embed").unwrap().embed);
     assert!(decode("#%E2%80&embed").unwrap().embed);
+    // A damaged link still says it asks for the embed mode (its frame keeps the layout).
+    assert!(decode("#m1.eNqrVkrOTFGyUlAqzs9NBQA&embed").is_err());
+    assert!(share::asks_embed("#m1.eNqrVkrOTFGyUlAqzs9NBQA&embed"));
+    assert!(share::asks_embed("m1.x%26embed"));
+    assert!(!share::asks_embed("#m1.eNqrVkrOTFGyUlAqzs9NBQA&embedded"));
 }
 
 /// The payload part of a full link (after `#m1.`, before any `&`).

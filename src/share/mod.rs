@@ -276,6 +276,15 @@ fn quantity_name(q: Quantity) -> &'static str {
 // ---------------------------------------------------------------------------------------------
 // Reading links
 
+/// Whether `fragment` asks for the embed mode, read without its model: a damaged link in a
+/// course page's frame keeps the embed's layout while it says what is wrong.
+pub fn asks_embed(fragment: &str) -> bool {
+    fragment.len() <= MAX_FRAGMENT_BYTES
+        && percent_decoded(fragment.strip_prefix('#').unwrap_or(fragment))
+            .split('&')
+            .any(|p| p == EMBED_FLAG)
+}
+
 /// Reads a fragment (with or without its leading `#`): the model it carries, checked, the view
 /// and the flags. An empty fragment is a link with no model and the default view.
 pub fn decode(fragment: &str) -> Result<Link, ShareError> {
@@ -291,14 +300,11 @@ pub fn decode(fragment: &str) -> Result<Link, ShareError> {
         embed: false,
     };
     let mut carried: Option<Carried> = None;
-    // A chat or mail program may percent-encode the link (`example%3Dsdof`, `m1%2E…`): each
-    // part is read as it was written. (The model's data, URL-safe base64, has no `%`.)
-    let parts: Vec<std::borrow::Cow<str>> = fragment
-        .split('&')
-        .filter(|p| !p.is_empty())
-        .map(percent_decoded)
-        .collect();
-    for part in parts.iter().map(|p| p.as_ref()) {
+    // A chat or mail program may percent-encode the link (`example%3Dsdof%26mode%3D2`,
+    // `m1%2E…`): it is read as it was written, separators too. (The model's data, URL-safe
+    // base64, holds no `%` and no `&`, and no value holds an `&`.)
+    let fragment = percent_decoded(fragment);
+    for part in fragment.split('&').filter(|p| !p.is_empty()) {
         let next = if let Some((version, data)) = model_head(part) {
             Some(Carried::Data(version, data))
         } else if let Some((key, value)) = part.split_once('=') {

@@ -75,7 +75,8 @@ pub fn fragment() -> String {
 /// A link that cannot be read gives a notice and keeps the model the page has.
 pub fn open_fragment(state: &AppState, fragment: &str) -> Vec<Action> {
     if fragment.is_empty() {
-        return Vec::new();
+        // The fragment taken away (`#embed` removed from the address): the whole page again.
+        return vec![Action::SetEmbed(false)];
     }
     match share::decode(fragment) {
         Ok(link) => {
@@ -85,7 +86,10 @@ pub fn open_fragment(state: &AppState, fragment: &str) -> Vec<Action> {
                     // The student's own: anything but a shared model or an untouched built-in
                     // one (an edited built-in model is autosaved, and is theirs).
                     let own = match state.source {
-                        Source::Link => false,
+                        // A shared model open over the student's own (which autosave keeps as
+                        // it was): the next link opens the same way, or autosave would take it
+                        // for theirs and store it in their model's place.
+                        Source::Link => super::storage::stored().is_some(),
                         Source::Builtin(_) => share::builtin_slug(&state.file).is_none(),
                         Source::File(_) | Source::New => true,
                     };
@@ -121,9 +125,12 @@ pub fn open_fragment(state: &AppState, fragment: &str) -> Vec<Action> {
                 None => vec![embed],
             }
         }
-        Err(e) => vec![Action::Notify(Notice::error(format!(
-            "This link could not be opened — {e}. The page keeps the model it had."
-        )))],
+        Err(e) => vec![
+            Action::SetEmbed(share::asks_embed(fragment) || state.embed),
+            Action::Notify(Notice::error(format!(
+                "This link could not be opened — {e}. The page keeps the model it had."
+            ))),
+        ],
     }
 }
 
@@ -146,10 +153,15 @@ pub struct PanelProps {
 pub fn SharePanel(props: &PanelProps) -> Html {
     let state = use_context::<StateHandle>().expect("state context");
     let without_description = use_state(|| false);
-    let copied = use_state(|| false);
+    // The link last copied, and whether the clipboard took it.
+    let copied = use_state(|| None::<(String, bool)>);
+    let link_ref = use_node_ref();
     let view = link_view(&state.view);
     let mut file = (*state.file).clone();
-    if *without_description {
+    // An unchanged built-in model's link is already short (`#example=…`): without its
+    // description it would carry the whole model instead, eight times as long.
+    let example = share::builtin_slug(&file).is_some();
+    if *without_description && !example {
         file.description = None;
     }
     let fragment = share::link(&file, &view);
@@ -158,14 +170,36 @@ pub fn SharePanel(props: &PanelProps) -> Html {
     let symbol = qr::encode(&url);
     let too_long = length > share::CHAT_LIMIT;
     let copy = {
-        let (url, copied) = (url.clone(), copied.clone());
+        let (url, copied, link_ref) = (url.clone(), copied.clone(), link_ref.clone());
         Callback::from(move |_| {
-            if let Some(w) = web_sys::window() {
-                let _ = w.navigator().clipboard().write_text(&url);
-                copied.set(true);
+            let Some(w) = web_sys::window() else { return };
+            let navigator = w.navigator();
+            // No clipboard on a page served over plain http (not a secure context): the link
+            // is selected instead, for Ctrl+C.
+            let clipboard = js_sys::Reflect::get(&navigator, &"clipboard".into())
+                .is_ok_and(|c| !c.is_undefined() && !c.is_null());
+            if !clipboard {
+                if let Some(input) = link_ref.cast::<web_sys::HtmlInputElement>() {
+                    input.select();
+                }
+                copied.set(Some((url.clone(), false)));
+                return;
             }
+            let promise = navigator.clipboard().write_text(&url);
+            let (url, copied, link_ref) = (url.clone(), copied.clone(), link_ref.clone());
+            wasm_bindgen_futures::spawn_local(async move {
+                let ok = wasm_bindgen_futures::JsFuture::from(promise).await.is_ok();
+                if !ok && let Some(input) = link_ref.cast::<web_sys::HtmlInputElement>() {
+                    input.select();
+                }
+                copied.set(Some((url, ok)));
+            });
         })
     };
+    let copy_state = copied
+        .as_ref()
+        .filter(|(u, _)| *u == url)
+        .map(|&(_, ok)| ok);
     let toggle_description = {
         let w = without_description.clone();
         Callback::from(move |_| w.set(!*w))
@@ -204,6 +238,7 @@ pub fn SharePanel(props: &PanelProps) -> Html {
                 <div class="share-qr" id="share-qr" role="img" aria-label="QR code of the link">
                     { Html::from_html_unchecked(AttrValue::from(svg)) }
                 </div>
+                <p class={classes!("share-link-text", (length > 160).then_some("long"))} id="share-link-text">{ url.clone() }</p>
                 { note }
                 </>
             }
@@ -229,9 +264,12 @@ pub fn SharePanel(props: &PanelProps) -> Html {
             </div>
             <p class="small">{ "The link carries the whole model and what the page shows (the mode, the cursor, the chart's settings); no server keeps anything." }</p>
             <div class="share-link-row">
-                <input type="text" readonly=true id="share-link" class="share-link" value={url.clone()} aria-label="Share link" />
-                <button type="button" class="button" id="share-copy" onclick={copy}>{ if *copied { "Copied" } else { "Copy" } }</button>
+                <input type="text" readonly=true id="share-link" class="share-link" value={url.clone()} aria-label="Share link" ref={link_ref} />
+                <button type="button" class="button" id="share-copy" onclick={copy}>{ if copy_state == Some(true) { "Copied" } else { "Copy" } }</button>
             </div>
+            if copy_state == Some(false) {
+                <p class="small field-error" id="share-copy-note" role="status">{ "This page may not use the clipboard here: the link is selected, so Ctrl+C (⌘C) copies it." }</p>
+            }
             <p class={classes!("small", too_long.then_some("field-error"))} id="share-length">
                 { format!("{length} characters") }
                 if too_long {
@@ -239,10 +277,12 @@ pub fn SharePanel(props: &PanelProps) -> Html {
                     <button type="button" class="link-button" onclick={save_file.clone()}>{ "Download the file" }</button>
                 }
             </p>
-            <label class="check small">
-                <input type="checkbox" id="share-without-description" checked={*without_description} onchange={toggle_description} />
-                { " without the description (a shorter link)" }
-            </label>
+            if !example {
+                <label class="check small">
+                    <input type="checkbox" id="share-without-description" checked={*without_description} onchange={toggle_description} />
+                    { " without the description (a shorter link)" }
+                </label>
+            }
             { qr_view }
         </div>
     }
