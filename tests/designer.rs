@@ -210,4 +210,32 @@ fn adding_a_damper_is_one_step_and_keeps_the_model_before_as_baseline() {
         .unwrap();
     assert_eq!(picked.designer.host.as_deref(), Some("block"));
     assert_eq!(picked.designer.at, Some([0.1, 0.1]));
+    // Escape while picking puts the pick down and keeps the designer and its point; a second
+    // Escape closes the designer.
+    let picking = picked
+        .apply(Action::SetTool(damperlab::doc::Tool::DamperPoint))
+        .unwrap();
+    assert!(picking.designer.open);
+    let escaped = picking.apply(Action::Escape).unwrap();
+    assert_eq!(escaped.tool, damperlab::doc::Tool::Select);
+    assert!(
+        escaped.designer.open,
+        "Escape while picking closed the designer"
+    );
+    assert_eq!(escaped.designer.at, Some([0.1, 0.1]));
+    assert!(!escaped.apply(Action::Escape).unwrap().designer.open);
+    // A mode picked in the frequency table is the one the designer cures (numbered from 1).
+    let chosen = escaped.apply(Action::SelectMode(2)).unwrap();
+    assert_eq!(chosen.designer.target, DesignTarget::Mode(3));
+    // Not while it cures the cursor's frequency.
+    let cursor = escaped
+        .apply(Action::SetDesigner(Designer {
+            target: DesignTarget::Cursor,
+            ..escaped.designer.clone()
+        }))
+        .unwrap();
+    assert_eq!(
+        cursor.apply(Action::SelectMode(2)).unwrap().designer.target,
+        DesignTarget::Cursor
+    );
 }

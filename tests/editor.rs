@@ -1170,6 +1170,31 @@ fn tools_draw_bodies_and_coils_and_click_bushings_with_the_pointer() {
     assert_eq!(a.modes.rigid_count(), 0, "the block is held");
 }
 
+/// The embed mode (a course page's frame) is locked as present mode is, and unlocked when it
+/// ends; present mode chosen by the instructor stays when a link without the flag opens.
+#[wasm_bindgen_test(unsupported = test)]
+fn the_embed_mode_is_locked_like_present_mode() {
+    let s = apply(&AppState::initial(), Action::SetEmbed(true));
+    assert!(s.present && s.embed);
+    let t = apply(
+        &s,
+        Action::Apply(Edit::MoveBody {
+            body: 0,
+            by: [0.1, 0.0],
+        }),
+    );
+    assert_eq!(t.file, s.file, "a drag in the embed moved the block");
+    assert!(
+        apply(&s, Action::RequestDelete(Target::Body(0)))
+            .pending_delete
+            .is_none()
+    );
+    let out = apply(&s, Action::SetEmbed(false));
+    assert!(!out.present && !out.embed);
+    let presenting = apply(&AppState::initial(), Action::SetPresent(true));
+    assert!(apply(&presenting, Action::SetEmbed(false)).present);
+}
+
 #[wasm_bindgen_test(unsupported = test)]
 fn present_mode_pans_where_it_would_drag() {
     let mut r = Rig::new(apply(&AppState::initial(), Action::SetPresent(true)));

@@ -499,7 +499,18 @@ impl AppState {
                 let model = Model::check(&file).ok()?;
                 return Some(self.opened(*file, model, source));
             }
-            Action::SetEmbed(on) => next.embed = on,
+            Action::SetEmbed(on) => {
+                // A course page's frame shows the model, not an editor: it is locked as in
+                // present mode (it has no undo button, and no way back to the lecture's model).
+                next.embed = on;
+                if on {
+                    next.present = true;
+                    next.tool = Tool::Select;
+                    next.pending_delete = None;
+                } else if self.embed {
+                    next.present = false;
+                }
+            }
             Action::SetLargeText(on) => next.large_text = on,
             Action::Restore {
                 file,
@@ -621,7 +632,14 @@ impl AppState {
                 next.edit_error = None;
                 next.pending_delete = None;
             }
-            Action::SelectMode(i) => next.view.mode = i,
+            Action::SelectMode(i) => {
+                next.view.mode = i;
+                // A mode picked in the frequency table while a damper for a mode is designed
+                // is the one it cures (the table numbers modes from 1, as the target does).
+                if next.designer.open && matches!(next.designer.target, DesignTarget::Mode(_)) {
+                    next.designer.target = DesignTarget::Mode(i + 1);
+                }
+            }
             Action::SetAnimation(a) => next.view.animation = a,
             Action::SetPlaying(p) => next.view.playing = p,
             Action::SetSweeping(on) => next.view.sweeping = on,
@@ -712,6 +730,10 @@ impl AppState {
             Action::Escape => {
                 if next.pending_delete.is_some() {
                     next.pending_delete = None;
+                } else if next.tool != Tool::Select {
+                    // A tool in use is put down first (picking the damper's point keeps the
+                    // point chosen and the designer open, as its hint says).
+                    next.tool = Tool::Select;
                 } else if next.designer.open {
                     next.designer.open = false;
                 } else if next.selection.is_some() {

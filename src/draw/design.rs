@@ -306,7 +306,7 @@ pub fn plan(
                         with_unit(across, "N·s/m")
                     )
                 } else {
-                    format!("2 ζ_d m_d ω_{}: the two peaks beside the target come out equal", design.mode)
+                    format!("2 ζ_d m_d ω_{}: the two peaks beside the target come out equal under a force of constant amplitude", design.mode)
                 },
             });
         }

@@ -284,8 +284,8 @@ pub fn DesignerPanel(props: &Props) -> Html {
                         </select>
                     </label>
                     <label>{ "by " }
-                        <input type="range" id="designer-mistune" min={format!("{}", (MISTUNE_RANGE.0 - 1.0) * 100.0)} max={format!("{}", (MISTUNE_RANGE.1 - 1.0) * 100.0)} step="1"
-                            value={format!("{}", (shown.mistune - 1.0) * 100.0)} oninput={on_input(|d, v| if let Ok(p) = v.parse::<f64>() { d.mistune = 1.0 + p / 100.0 })}
+                        <input type="range" id="designer-mistune" min={format!("{}", ((MISTUNE_RANGE.0 - 1.0) * 100.0).round())} max={format!("{}", ((MISTUNE_RANGE.1 - 1.0) * 100.0).round())} step="1"
+                            value={format!("{}", ((shown.mistune - 1.0) * 1e8).round() / 1e6)} oninput={on_input(|d, v| if let Ok(p) = v.parse::<f64>() { d.mistune = 1.0 + p / 100.0 })}
                             aria-valuetext={format!("{:+} %", ((shown.mistune - 1.0) * 100.0).round())} />
                         <output for="designer-mistune">{ format!(" {:+} %", ((shown.mistune - 1.0) * 100.0).round()) }</output>
                     </label>
@@ -368,7 +368,7 @@ fn effects_block(r: &Results, state: &StateHandle, den_hartog: bool) -> Html {
     let note = view.preview.then(|| {
         html! {
             <p class="small muted" id="designer-mistune-note">{ if den_hartog {
-                "Den Hartog's dashpot trades depth for robustness: less reduction exactly at the target than an undamped damper, but the two peaks beside it come out equal and low, so a speed or a spring off the target costs far less."
+                "Den Hartog's dashpot trades depth for robustness: less reduction exactly at the target than an undamped damper, but the two peaks beside it come out low (equal for a force of constant amplitude; an unbalance's force grows with the speed squared, which raises the upper one), so a speed or a spring off the target costs far less."
             } else {
                 "An undamped damper works only in a narrow region: mistune the machine's speed a few per cent and most of the reduction is gone; near the two new peaks beside the target the damper makes the response worse. Den Hartog's optimum trades some depth for robustness."
             } }</p>
