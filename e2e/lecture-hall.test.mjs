@@ -278,6 +278,13 @@ test("on a phone a vertical swipe over the chart scrolls the page, a sideways dr
     });
     assert.deepEqual(small, [], "every control is at least 44 × 44 CSS px");
     await page.screenshot({ path: join(SHOTS, "44-phone-390x844.png"), fullPage: true });
+    // The designer's numbers, each with its reason, within the phone's width.
+    await page.click("#designer-open");
+    await page.waitForSelector("#designer-numbers");
+    const past = await page.$$eval("#designer-numbers th, #designer-numbers td", (cells) =>
+      cells.filter((c) => c.getBoundingClientRect().right > innerWidth + 0.5).map((c) => c.textContent.slice(0, 30)));
+    assert.deepEqual(past, [], "the designer's numbers run past the screen");
+    await page.locator("#designer-numbers").screenshot({ path: join(SHOTS, "44b-phone-designer-numbers.png") });
     assert.deepEqual(errors, []);
   } finally {
     await context.close();
