@@ -151,6 +151,9 @@ test("design on the block: preview, reduction and band, mistuning, add, sweep, r
   // A frame only moves the cursor: no analysis is redone while the sweep runs.
   assert.equal(await page.evaluate(() => window.__damperlab.recomputes.length), analyses);
   assert.ok(f1 !== f0, `the cursor moved: ${f0} → ${f1}`);
+  // From the range's lower end (0.1 Hz), as the motors run up, not from the cursor (6 Hz):
+  // after 1.5 s of a 10 s sweep to 10 Hz it is near 1.6 Hz.
+  assert.ok(f1 > 0.1 && f1 < 3.5 && (f0 < 3.5 || f1 < f0), `the sweep starts at the range's lower end: ${f0} → ${f1}`);
   assert.notEqual(await fingerprint(page, "#model-canvas"), view0, "the model view animates");
   assert.equal(await page.$$eval("#sweep-readout tbody tr", (rs) => rs.length), 2, "with and without the damper");
   assert.match(await page.textContent("#sweep-readout"), /without: the model before the damper/);
@@ -160,6 +163,12 @@ test("design on the block: preview, reduction and band, mistuning, add, sweep, r
   const paused = await cursorHz(page);
   await page.waitForTimeout(400);
   assert.equal(await cursorHz(page), paused, "paused");
+  // Played again, it resumes where it was paused.
+  await page.click("#sweep-play");
+  await page.waitForTimeout(300);
+  const resumed = await cursorHz(page);
+  await page.click("#sweep-play");
+  assert.ok(resumed > paused && resumed < paused + 1.5, `resumed from ${paused}: ${resumed}`);
 
   // The run-up in time: its envelope over the steady state, peaks said.
   await page.click("#runup-run");

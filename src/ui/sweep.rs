@@ -108,11 +108,15 @@ pub fn SweepPanel(props: &Props) -> Html {
     let sweep = r.model.sweep;
     let sweeping = state.view.sweeping;
 
-    // The player: each frame moves the cursor along the range, from where it is, at the speed
-    // the duration gives; it stops at the range's top.
+    // The player: each frame moves the cursor along the range at the speed the duration gives,
+    // from its lower end as the motors run up (or, resumed, from where it was paused); it stops
+    // at the range's top. A new duration or range while it runs goes on from where it is.
+    let was_on = use_mut_ref(|| false);
+    let paused_at = use_mut_ref(|| None::<f64>);
     {
         let (frame, excitation, dispatcher) =
             (frame.clone(), excitation.clone(), state.dispatcher());
+        let (was_on, paused_at) = (was_on.clone(), paused_at.clone());
         use_effect_with(
             (
                 sweeping,
@@ -122,10 +126,16 @@ pub fn SweepPanel(props: &Props) -> Html {
             ),
             move |&(on, d, _, _)| {
                 frame.borrow_mut().take();
+                let running = std::mem::replace(&mut *was_on.borrow_mut(), on);
+                let at = *excitation.borrow();
+                if running && !on {
+                    *paused_at.borrow_mut() = Some(at);
+                }
                 if on {
                     let (lo, hi) = (sweep.f_min_hz, sweep.f_max_hz);
                     let rate = (hi - lo) / f64::from_bits(d);
-                    let from = *excitation.borrow();
+                    let resumed = paused_at.borrow_mut().take().filter(|&p| p == at);
+                    let from = if running { at } else { resumed.unwrap_or(lo) };
                     let from = if from >= hi { lo } else { from };
                     let start = telemetry::now();
                     fn tick(
