@@ -200,14 +200,8 @@ pub(super) fn runup(args: &RunupArgs) -> Result<String, Failure> {
         "at (Hz)",
     ]);
     for (k, o) in result.outputs.iter().enumerate() {
-        let (i, top) = o
-            .envelope
-            .iter()
-            .enumerate()
-            .fold(
-                (0, f64::NEG_INFINITY),
-                |b, (i, &v)| if v > b.1 { (i, v) } else { b },
-            );
+        let (i, top) =
+            crate::solver::runup::envelope_peak(&o.envelope).unwrap_or((0, f64::NEG_INFINITY));
         let mut peak: Option<(f64, f64)> = None;
         let mut unbounded = None;
         for (col, v) in steady.values[k].iter().enumerate() {

@@ -553,6 +553,21 @@ fn window_max(theta: &[f64], values: &[f64]) -> Vec<f64> {
     out
 }
 
+/// Where an envelope peaks: the index and value of its largest finite sample. The envelope is
+/// the largest |y| within half a revolution either side, so it is flat for a revolution about
+/// the response's own peak: the sample in the middle of that stretch is where the peak is (its
+/// first or last sample is half a revolution early or late).
+pub fn envelope_peak(envelope: &[f64]) -> Option<(usize, f64)> {
+    let top = envelope
+        .iter()
+        .copied()
+        .filter(|v| v.is_finite())
+        .fold(f64::NEG_INFINITY, f64::max);
+    let first = envelope.iter().position(|&v| v == top)?;
+    let last = first + envelope[first..].iter().take_while(|&&v| v == top).count() - 1;
+    Some(((first + last) / 2, top))
+}
+
 /// Integrates a whole run-up ([`RunUp::new`], then [`RunUp::finish`]).
 pub fn run_up(
     model: &Model,
@@ -565,6 +580,15 @@ pub fn run_up(
 #[cfg(test)]
 mod tests {
     use super::window_max;
+
+    #[test]
+    fn an_envelope_peaks_in_the_middle_of_its_flat_top() {
+        let e = [1.0, 2.0, 5.0, 5.0, 5.0, 5.0, 5.0, 3.0, 5.0, 1.0];
+        assert_eq!(envelope_peak(&e), Some((4, 5.0)));
+        assert_eq!(envelope_peak(&[0.5]), Some((0, 0.5)));
+        assert_eq!(envelope_peak(&[f64::NAN, 2.0, 2.0]), Some((1, 2.0)));
+        assert_eq!(envelope_peak(&[]), None);
+    }
 
     #[test]
     fn window_max_is_the_largest_within_half_a_turn() {

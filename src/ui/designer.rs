@@ -236,7 +236,7 @@ pub fn DesignerPanel(props: &Props) -> Html {
                     <button type="button" class="button" id="designer-pick" onclick={pick} disabled={state.present}
                         aria-pressed={(state.tool == Tool::DamperPoint).to_string()}>{ "Pick on the model" }</button>
                     <label>{ "direction " }
-                        <select id="designer-direction" onchange={on_select(|d, v| { d.direction_deg = match v { "x" => 0.0, "y" => 90.0, _ => 45.0 }; d.at = None; })}>
+                        <select id="designer-direction" onchange={on_select(|d, v| { d.direction_deg = match v { "x" => 0.0, "y" => 90.0, _ => 45.0 }; })}>
                             <option value="x" selected={direction == "x"}>{ "x (horizontal)" }</option>
                             <option value="y" selected={direction == "y"}>{ "y (vertical)" }</option>
                             <option value="angle" selected={direction == "angle"}>{ "an angle" }</option>
@@ -245,7 +245,7 @@ pub fn DesignerPanel(props: &Props) -> Html {
                     if direction == "angle" {
                         <label>{ " " }
                             <input type="text" inputmode="decimal" class="short" id="designer-angle" value={sig(shown.direction_deg, 6)}
-                                onchange={on_change(|d, v| if let Ok(a) = crate::doc::fields::parse_number(v) { d.direction_deg = a; d.at = None; })}
+                                onchange={on_change(|d, v| if let Ok(a) = crate::doc::fields::parse_number(v) { d.direction_deg = a; })}
                                 aria-label="direction (° from x)" />{ "°" }
                         </label>
                     }
@@ -257,7 +257,7 @@ pub fn DesignerPanel(props: &Props) -> Html {
                         { mode_options }
                     </select>
                     <label class="check"><input type="radio" name="designer-target" id="designer-target-cursor" checked={target_kind == "cursor"} onchange={on_target_kind("cursor")} />
-                        { format!(" the chart's cursor ({})", hz_rpm(r.excitation_hz)) }</label>
+                        { format!(" the chart's cursor, {}", hz_rpm(r.excitation_hz)) }</label>
                     <label class="check"><input type="radio" name="designer-target" id="designer-target-speed" checked={target_kind == "speed"} onchange={on_target_kind("speed")} />{ " a motor speed " }</label>
                     <input type="text" class="short" id="designer-speed" value={speed_text} placeholder="6 Hz or 360 rpm" onchange={on_speed}
                         disabled={target_kind != "speed"} aria-label="motor speed (Hz or rpm)" />

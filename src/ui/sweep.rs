@@ -52,13 +52,10 @@ struct Shown {
     envelope: Rc<Vec<(f64, f64)>>,
 }
 
-/// The largest point of a curve.
+/// The largest point of a curve (of an envelope's flat top, the middle, as the CLI reports it).
 fn peak(points: &[(f64, f64)]) -> Option<(f64, f64)> {
-    points
-        .iter()
-        .copied()
-        .filter(|p| p.1.is_finite())
-        .max_by(|a, b| a.1.total_cmp(&b.1))
+    let values: Vec<f64> = points.iter().map(|p| p.1).collect();
+    crate::solver::runup::envelope_peak(&values).map(|(i, v)| (points[i].0, v))
 }
 
 /// The heaviest body: the block the motors shake.
