@@ -579,7 +579,7 @@ pub fn run_up(
 
 #[cfg(test)]
 mod tests {
-    use super::window_max;
+    use super::{envelope_peak, window_max};
 
     #[test]
     fn an_envelope_peaks_in_the_middle_of_its_flat_top() {
