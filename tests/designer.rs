@@ -239,3 +239,40 @@ fn adding_a_damper_is_one_step_and_keeps_the_model_before_as_baseline() {
         DesignTarget::Cursor
     );
 }
+
+/// The output the designer reports on, unless chosen: of the host's, the one the cured mode
+/// moves most. At 45° the axis nearest the damper's direction is a coin's toss: for the
+/// block's vertical mode (mode 2) it gave the horizontal output, on which the damper read
+/// "−1052 %: worse".
+#[wasm_bindgen_test(unsupported = test)]
+fn the_reported_output_is_the_one_the_mode_moves() {
+    use damperlab::draw::design::{default_output, output_for_mode};
+    use damperlab::model::Axis;
+    let (_, model) = damperlab::catalog::load("paper-block").unwrap();
+    let a = Analysis::new(&model).unwrap();
+    let probes = damperlab::doc::chart_probes(&model);
+    let vertical = probes
+        .iter()
+        .position(|p| p.body == 0 && p.axis == Axis::Y)
+        .unwrap();
+    let horizontal = probes
+        .iter()
+        .position(|p| p.body == 0 && p.axis == Axis::X)
+        .unwrap();
+    assert_eq!(
+        default_output(&probes, Some(0), 45.0),
+        horizontal,
+        "the old rule's pick"
+    );
+    for direction in [40.0, 45.0, 90.0] {
+        assert_eq!(
+            output_for_mode(&probes, (&model, &a), 0, 2, direction),
+            vertical
+        );
+    }
+    // The sway (mode 1) moves the block top sideways most.
+    assert_eq!(
+        output_for_mode(&probes, (&model, &a), 0, 1, 90.0),
+        horizontal
+    );
+}

@@ -703,14 +703,22 @@ impl AppState {
                             label: "before the damper".to_owned(),
                             target_hz: Some(target_hz),
                         });
-                        // The damper is now a part of the model; a next one starts afresh.
+                        // The damper is now a part of the model; a next one starts afresh,
+                        // but for the output the student reads the figures on (the damper
+                        // adds its own output after the model's: theirs keeps its place; a
+                        // model without outputs gets new ones, and the choice goes).
+                        let outputs = self
+                            .file
+                            .analysis
+                            .as_ref()
+                            .is_some_and(|a| !a.outputs.is_empty());
                         done.designer = Designer {
                             open: false,
                             host: None,
                             at: None,
                             target: DesignTarget::Mode(0),
                             mistune: 1.0,
-                            output: None,
+                            output: self.designer.output.filter(|_| outputs),
                             ..self.designer.clone()
                         };
                     }

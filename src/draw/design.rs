@@ -451,6 +451,39 @@ pub fn default_output(probes: &[Probe], host: Option<usize>, direction_deg: f64)
         .unwrap_or(0)
 }
 
+/// [`default_output`] for a damper that cures mode `mode` (numbered from 1) of `analysis`: of
+/// the host's translations, the one that mode moves most (at 45° the axis nearest the
+/// direction is a coin's toss, and the other axis's figure misleads: a vertical mode's damper
+/// "worse" on the horizontal output); else as [`default_output`].
+pub fn output_for_mode(
+    probes: &[Probe],
+    (model, analysis): (&Model, &Analysis),
+    host: usize,
+    mode: usize,
+    direction_deg: f64,
+) -> usize {
+    let moved = |p: &Probe| -> Option<f64> {
+        if p.body != host || p.axis == Axis::Rz || mode == 0 || mode > analysis.modes.len() {
+            return None;
+        }
+        let shape = analysis.modes.shape(mode - 1);
+        let row = analysis.assembly.dofs.probe_row(&model.bodies, p);
+        Some(row.iter().map(|&(i, c)| c * shape[i]).sum::<f64>().abs())
+    };
+    let best = probes
+        .iter()
+        .enumerate()
+        .filter_map(|(k, p)| moved(p).map(|m| (k, m)))
+        .fold(None::<(usize, f64)>, |b, (k, m)| match b {
+            Some((_, top)) if top >= m => b,
+            _ => Some((k, m)),
+        });
+    match best {
+        Some((k, m)) if m > 0.0 => k,
+        _ => default_output(probes, Some(host), direction_deg),
+    }
+}
+
 /// "98.7 % (37.8 dB)", or why there is no figure.
 pub fn reduction_text(c: &Comparison) -> String {
     match (c.reduction(), c.reduction_db()) {

@@ -764,7 +764,15 @@ fn effects_view(
             .unwrap_or_else(|| default_output(probes, host, direction_deg))
     };
     if let (Some(Ok(p)), Some(c)) = (plan, preview) {
-        let k = pick(Some(p.request.body));
+        let k = output.filter(|&k| k < probes.len()).unwrap_or_else(|| {
+            crate::draw::design::output_for_mode(
+                probes,
+                (model, a),
+                p.request.body,
+                p.design.mode,
+                direction_deg,
+            )
+        });
         let effects = effects(
             (model, a),
             (&c.model, &c.analysis),
