@@ -187,6 +187,10 @@ test("design on the block: preview, reduction and band, mistuning, add, sweep, r
   await page.click("#undo");
   await page.waitForFunction(() => JSON.parse(window.__damperlab.model()).bodies.length === 1);
   assert.equal((await model(page)).bodies.length, 1);
+  // With the damper undone the model is its baseline again: no "0 %" figures of a damper
+  // that is not there.
+  await page.waitForTimeout(300);
+  assert.equal(await page.locator("#designer-reduction").count(), 0, "figures of an undone damper");
   assert.deepEqual(errors, []);
 });
 

@@ -787,6 +787,11 @@ fn effects_view(
         });
     }
     let (target, c) = (base?.target_hz?, baseline.as_ref()?);
+    // The model is its baseline again (the damper undone): nothing to compare, rather than
+    // "0 %: the damper does not halve the response" of a damper that is not there.
+    if *c.model == *model {
+        return None;
+    }
     let heaviest = (0..model.bodies.len())
         .max_by(|&i, &j| model.bodies[i].mass.total_cmp(&model.bodies[j].mass));
     let k = pick(heaviest);
