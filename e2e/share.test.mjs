@@ -246,3 +246,12 @@ test("the embed mode in a sandboxed iframe shows the model view and the chart", 
   await damaged.locator(".notice").waitFor();
   assert.equal(await damaged.locator(".top").isVisible(), false, "a damaged link showed the whole page in the frame");
 });
+
+test("a link that hides every output opens a chart that says so", async () => {
+  const { page } = await open(context, server.url);
+  await page.evaluate(() => { location.hash = "example=paper-block-damper&hide=0,1"; });
+  await page.waitForSelector("#chart-all-hidden");
+  assert.match(await page.locator("#chart-all-hidden").textContent(), /Every output is hidden/);
+  await page.locator("#chart-readout input[type=checkbox]").first().check();
+  await page.waitForFunction(() => !document.querySelector("#chart-all-hidden"));
+});

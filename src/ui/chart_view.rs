@@ -568,6 +568,9 @@ pub fn ChartView(props: &Props) -> Html {
                 { for crate::draw::advice::undriven(&r.model).map(|why| html! {
                     <p class="chart-empty" id="chart-no-load" role="status">{ why.chart() }</p>
                 }) }
+                if !r.probes.is_empty() && (0..r.probes.len()).all(|k| view.hidden.contains(&k)) {
+                    <p class="chart-empty" id="chart-all-hidden" role="status">{ "Every output is hidden: tick one beside the chart to draw its response." }</p>
+                }
                 <p class="chart-note small" id="chart-note" role="status" hidden={note.is_none()}>{ (*note).clone().unwrap_or_default() }</p>
                 <p class="visually-hidden" id="chart-keys">{ "Amplitude and phase against frequency. Drag the cursor, or on the chart: arrow keys step, P and Shift+P go to the next and previous peak, N and Shift+N to the next and previous notch, Home and End to the ends." }</p>
             </div>
