@@ -132,6 +132,20 @@ fn frequency_target() {
     assert_eq!(d.mode, 2);
     assert!((d.tuned_frequency_hz - 5.5).abs() < 1e-12);
     assert!((d.stiffness - 0.5 * (5.5 * TAU).powi(2)).abs() < 1e-9);
+    // At 8.5 Hz the nearest mode is the rocking (mode 3, 9.40 Hz), which does not move the
+    // block's top centre vertically: the mass comes from the vertical mode 2 (M_eff = 10 kg),
+    // the one a vertical damper there acts on, tuned to 8.5 Hz — not a refusal.
+    let d = design_damper(
+        &model,
+        &a.assembly,
+        &a.modes,
+        &block_request(Target::FrequencyHz(8.5)),
+        Tuning::Paper,
+    )
+    .unwrap();
+    assert_eq!(d.mode, 2);
+    assert!((d.mass - 0.5).abs() < 1e-12, "{}", d.mass);
+    assert!((d.stiffness - 0.5 * (8.5 * TAU).powi(2)).abs() < 1e-9);
 }
 
 /// An oblique damper, against closed forms. The block's vertical mode is a pure translation,

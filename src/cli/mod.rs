@@ -148,7 +148,7 @@ struct DamperArgs {
         required_unless_present = "target_hz"
     )]
     mode: Option<usize>,
-    /// Target excitation frequency (Hz); the nearest mode supplies the modal mass.
+    /// Target excitation frequency (Hz); the nearest mode that moves the point along the direction supplies the modal mass.
     #[arg(long = "target-hz")]
     target_hz: Option<f64>,
     /// Damper mass over the effective modal mass.

@@ -198,6 +198,22 @@ pub fn design_damper(
         )));
     };
     let elastic: Vec<usize> = (0..modes.len()).filter(|&i| !modes.rigid[i]).collect();
+    let psi = request.direction_deg.to_radians();
+    let n = [psi.cos(), psi.sin()];
+    let map = asm.dofs.point_map(&model.bodies, request.body, request.at);
+    let total_mass: f64 = model.bodies.iter().map(|b| b.mass).sum();
+    // How far the point moves along n in mode k (mass-normalised), and whether that is a
+    // motion a damper there can act on (an effective mass below a million machines).
+    let along = |k: usize| -> f64 {
+        let phi = modes.shape(k);
+        map.iter()
+            .map(|&(dof, t)| (n[0] * t[0] + n[1] * t[1]) * phi[dof])
+            .sum()
+    };
+    let moves = |k: usize| {
+        let m = 1.0 / (along(k) * along(k));
+        m.is_finite() && m <= 1e6 * total_mass
+    };
     let (mode, target_hz) = match request.target {
         Target::Mode(number) => {
             if number == 0 || number > modes.len() {
@@ -219,14 +235,22 @@ pub fn design_damper(
                     "the target frequency must be > 0 Hz, got {f}"
                 )));
             }
+            // The damper's mass comes from the mode nearest the speed among those that move
+            // the point along the damper's direction (at 8.5 Hz on the paper's block, mode 3
+            // is nearest but rocks about the centre, which a vertical damper there does not
+            // feel: the vertical mode 2 is the one it acts on); with none, the nearest, which
+            // is then refused with the reason.
+            let by_distance = |&a: &usize, &b: &usize| {
+                (modes.frequency_hz(a) - f)
+                    .abs()
+                    .total_cmp(&(modes.frequency_hz(b) - f).abs())
+            };
             let nearest = elastic
                 .iter()
                 .copied()
-                .min_by(|&a, &b| {
-                    (modes.frequency_hz(a) - f)
-                        .abs()
-                        .total_cmp(&(modes.frequency_hz(b) - f).abs())
-                })
+                .filter(|&k| moves(k))
+                .min_by(by_distance)
+                .or_else(|| elastic.iter().copied().min_by(by_distance))
                 .ok_or_else(|| {
                     SolveError::DamperDesign(
                         "the model has no vibration mode (every mode is rigid)".to_owned(),
@@ -235,28 +259,14 @@ pub fn design_damper(
             (nearest, f)
         }
     };
-    let psi = request.direction_deg.to_radians();
-    let n = [psi.cos(), psi.sin()];
     let omega_i = modes.omega[mode];
     let repeated: Vec<usize> = elastic
         .iter()
         .copied()
         .filter(|&k| (modes.omega[k] - omega_i).abs() <= REPEATED_TOLERANCE * omega_i)
         .collect();
-    let map = asm.dofs.point_map(&model.bodies, request.body, request.at);
-    let sum_of_squares: f64 = repeated
-        .iter()
-        .map(|&k| {
-            let phi = modes.shape(k);
-            let p: f64 = map
-                .iter()
-                .map(|&(dof, t)| (n[0] * t[0] + n[1] * t[1]) * phi[dof])
-                .sum();
-            p * p
-        })
-        .sum();
+    let sum_of_squares: f64 = repeated.iter().map(|&k| along(k) * along(k)).sum();
     let participation = sum_of_squares.sqrt();
-    let total_mass: f64 = model.bodies.iter().map(|b| b.mass).sum();
     let modal_mass = 1.0 / sum_of_squares;
     if !modal_mass.is_finite() || modal_mass > 1e6 * total_mass {
         return Err(SolveError::DamperDesign(format!(
