@@ -695,6 +695,42 @@ fn chart_data_has_curves_markers_and_clips_undamped_peaks() {
             .clip
             .is_none()
     );
+    // A baseline that peaks above the current curves (the model before its damper) widens the
+    // axis to hold its peak, drawn whole: it was cut at the current curves' top and marked as
+    // clipped in their colour.
+    use damperlab::draw::chart_data::{Comparison, Role};
+    let mut before = r2.clone();
+    for row in &mut before.values {
+        for v in row.iter_mut().flatten() {
+            *v *= 30.0;
+        }
+    }
+    let rows: Vec<Option<usize>> = (0..p2.len()).map(Some).collect();
+    let top = before
+        .values
+        .iter()
+        .flatten()
+        .flatten()
+        .map(|c| c.norm())
+        .fold(0.0, f64::max);
+    for log in [true, false] {
+        let d = chart_data(&r2, &p2, &[], &a2.modes, log, 6.0).with_comparisons(
+            &[Comparison {
+                role: Role::Baseline,
+                response: &before,
+                rows: &rows,
+            }],
+            &[],
+            None,
+        );
+        let panel = &d.panels[0];
+        assert!(
+            panel.cap >= top && panel.y_range.1 >= top,
+            "{panel:?} below {top}"
+        );
+        assert!(panel.clip.is_none());
+        assert!(d.curves.iter().all(|c| c.points.iter().all(|p| !p.clipped)));
+    }
 }
 
 #[wasm_bindgen_test(unsupported = test)]

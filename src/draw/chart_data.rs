@@ -138,6 +138,7 @@ impl ChartData {
         band: Option<(f64, f64)>,
     ) -> ChartData {
         let current: Vec<Curve> = std::mem::take(&mut self.curves);
+        self.widen_for(comparisons, hidden, &current);
         let mut extra_before = Vec::new();
         let mut extra_after = Vec::new();
         for c in comparisons {
@@ -173,6 +174,43 @@ impl ChartData {
         self.curves.extend(extra_after);
         self.band = band.filter(|(a, b)| a.is_finite() && b.is_finite() && b > a);
         self
+    }
+
+    /// Each panel's range widened to hold the other models' curves too, when its own curves
+    /// are all below its cap (none clipped): the model before the damper peaks far above the
+    /// one with it, and its peak was cut at the current curves' top and marked as clipped in
+    /// their colour. (A panel already clipping an unbounded or outlying value keeps its cap.)
+    fn widen_for(&mut self, comparisons: &[Comparison], hidden: &[usize], current: &[Curve]) {
+        for (panel, p) in self.panels.iter_mut().enumerate() {
+            if p.clip.is_some() {
+                continue;
+            }
+            let members: Vec<&Curve> = current.iter().filter(|c| c.panel == panel).collect();
+            let here = |k: usize| !hidden.contains(&k) && members.iter().any(|c| c.index == k);
+            let others: Vec<f64> = comparisons
+                .iter()
+                .flat_map(|c| {
+                    c.rows.iter().enumerate().filter_map(move |(k, row)| {
+                        here(k).then(|| c.response.values.get((*row)?)).flatten()
+                    })
+                })
+                .flat_map(|values| values.iter().flatten().map(|v| v.norm()))
+                .filter(|v| v.is_finite() && *v > 0.0)
+                .collect();
+            if !others.iter().any(|&v| v > p.cap) {
+                continue;
+            }
+            let mut finite: Vec<f64> = members
+                .iter()
+                .flat_map(|c| c.points.iter().map(|q| q.amplitude))
+                .filter(|v| v.is_finite() && *v > 0.0)
+                .collect();
+            finite.extend(others);
+            let (cap, y_range) = panel_range(finite, self.log);
+            if cap > p.cap {
+                (p.cap, p.y_range) = (cap, y_range);
+            }
+        }
     }
 
     /// A sample clipped at its panel's cap (an unbounded one drawn at the cap, marked).
