@@ -201,7 +201,7 @@ pub fn Header() -> Html {
             <h1 class="brand">{ "DamperLab" }</h1>
             <div class="model-menu">
                 <label for="model-select">{ "Model" }</label>
-                <select id="model-select" onchange={on_select} aria-label="Built-in model">
+                <select id="model-select" onchange={on_select} aria-label="Built-in model" title={source.clone()}>
                     if selected.is_empty() {
                         <option value="" selected=true>{ state.file.name.clone().unwrap_or_else(|| "Opened model".to_owned()) }</option>
                     }
