@@ -142,6 +142,14 @@ pub fn ModelView(props: &Props) -> Html {
                     .filter(|w| w.len() == s.model.springs.len()),
                 _ => None,
             };
+            // While a damper is designed, where it goes and along which direction.
+            p.damper_mark = match results.analysis.as_ref().as_ref() {
+                Ok(a) if s.designer.open && analysed => {
+                    let d = crate::draw::design::resolved(&s.designer, &s.file, &s.model, a);
+                    d.at.map(|at| (at, d.direction_deg))
+                }
+                _ => None,
+            };
             p.scale = display_scale(&p.file, &p.model, &dofs, &p.motion, s.view.amplitude);
             p.dofs = Some(dofs);
             let legibility = Legibility::new(super::page_font_px(s.large_text), s.large_text);

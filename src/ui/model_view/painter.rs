@@ -50,6 +50,8 @@ pub struct Painter {
     pub legibility: Legibility,
     pub phase: f64,
     pub overlay: Overlay,
+    /// While a damper is designed: its mounting point (m) and direction (° from x).
+    pub damper_mark: Option<([f64; 2], f64)>,
     pub scene: Scene,
     /// Each spring's share of the animated mode's strain energy, drawn as its line weight.
     pub weights: Option<Vec<f64>>,
@@ -82,6 +84,7 @@ impl Painter {
             legibility: Legibility::default(),
             phase: 0.0,
             overlay: Overlay::default(),
+            damper_mark: None,
             scene: Scene::default(),
             weights: None,
             looping: false,
@@ -193,8 +196,42 @@ impl Painter {
         self.scene = scene::build(&input);
         let mut shown = self.scene.clone();
         overlay_items(&self.overlay, self.size, &mut shown);
+        if let Some((at, deg)) = self.damper_mark {
+            damper_mark(view.to_screen(at), deg, &mut shown);
+        }
         let _ = crate::draw::canvas::render(&canvas, &shown, self.size, self.dpr, self.legibility);
     }
+}
+
+/// The designed damper's mounting point (screen px) and the direction its spring acts along,
+/// an arrow both ways through the point (the damper pulls and pushes), named.
+fn damper_mark(p: [f64; 2], deg: f64, scene: &mut Scene) {
+    let (c, s) = (deg.to_radians().cos(), -deg.to_radians().sin());
+    let arm = 30.0;
+    for sign in [1.0, -1.0] {
+        scene.items.push(Item::new(
+            Prim::Arrow {
+                from: p,
+                to: [p[0] + sign * arm * c, p[1] + sign * arm * s],
+            },
+            Style::Draft,
+        ));
+    }
+    scene.items.push(Item::new(
+        Prim::Circle {
+            centre: p,
+            radius: 5.0,
+        },
+        Style::Draft,
+    ));
+    scene.items.push(Item::new(
+        Prim::Text {
+            at: [p[0] + arm * c + 6.0, p[1] + arm * s - 8.0],
+            text: "damper".to_owned(),
+            align: Align::Left,
+        },
+        Style::DraftLabel,
+    ));
 }
 
 /// The overlay's draft, snap mark and read-out, drawn over the scene; the read-out stays inside
