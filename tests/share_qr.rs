@@ -65,6 +65,12 @@ fn a_link_too_long_for_any_symbol_is_reported() {
             .starts_with("the link is too long for a QR code (2954 characters"),
         "{e}"
     );
+    // Only an edited model's link can be that long (a built-in one's is short): the file is
+    // what to share, not "the short example link" it does not have.
+    assert!(
+        e.to_string().ends_with("share the model file instead"),
+        "{e}"
+    );
     let e = qr::encode(&text(10_000_000)).unwrap_err();
     assert_eq!(e.bytes, 10_000_000);
 }

@@ -85,7 +85,7 @@ impl fmt::Display for QrError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         write!(
             f,
-            "the link is too long for a QR code ({} characters; a QR code holds at most 2953): share the short example link or the file instead",
+            "the link is too long for a QR code ({} characters; a QR code holds at most 2953): share the model file instead",
             self.bytes
         )
     }

@@ -238,8 +238,9 @@ pub fn SharePanel(props: &PanelProps) -> Html {
                 <div class="share-qr" id="share-qr" role="img" aria-label="QR code of the link">
                     { Html::from_html_unchecked(AttrValue::from(svg)) }
                 </div>
-                <p class={classes!("share-link-text", (length > 160).then_some("long"))} id="share-link-text">{ url.clone() }</p>
+                // What the code is (or that it is too dense) right under it, then the link.
                 { note }
+                <p class={classes!("share-link-text", (length > 160).then_some("long"))} id="share-link-text">{ url.clone() }</p>
                 </>
             }
         }
