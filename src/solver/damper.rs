@@ -210,10 +210,8 @@ pub fn design_damper(
             .map(|&(dof, t)| (n[0] * t[0] + n[1] * t[1]) * phi[dof])
             .sum()
     };
-    let moves = |k: usize| {
-        let m = 1.0 / (along(k) * along(k));
-        m.is_finite() && m <= 1e6 * total_mass
-    };
+    let acts_on = |modal_mass: f64| modal_mass.is_finite() && modal_mass <= 1e6 * total_mass;
+    let moves = |k: usize| acts_on(1.0 / along(k).powi(2));
     let (mode, target_hz) = match request.target {
         Target::Mode(number) => {
             if number == 0 || number > modes.len() {
@@ -265,10 +263,10 @@ pub fn design_damper(
         .copied()
         .filter(|&k| (modes.omega[k] - omega_i).abs() <= REPEATED_TOLERANCE * omega_i)
         .collect();
-    let sum_of_squares: f64 = repeated.iter().map(|&k| along(k) * along(k)).sum();
+    let sum_of_squares: f64 = repeated.iter().map(|&k| along(k).powi(2)).sum();
     let participation = sum_of_squares.sqrt();
     let modal_mass = 1.0 / sum_of_squares;
-    if !modal_mass.is_finite() || modal_mass > 1e6 * total_mass {
+    if !acts_on(modal_mass) {
         return Err(SolveError::DamperDesign(format!(
             "mode {} ({:.4} Hz) does not move body \"{}\" at ({}, {}) along {}°: a damper there cannot act on it; choose another point or direction",
             mode + 1,
