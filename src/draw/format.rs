@@ -1,6 +1,22 @@
 //! Numbers with units for the page: SI prefixes and four significant digits;
 //! engineering notation and the blank/grey/normal classification of matrix-table cells.
 
+/// `x` with `decimals` decimals, trailing zeros dropped; a value that rounds to zero is "0",
+/// never "-0".
+pub fn fixed(x: f64, decimals: usize) -> String {
+    let s = format!("{x:.decimals$}");
+    let s = if s.contains('.') {
+        s.trim_end_matches('0').trim_end_matches('.')
+    } else {
+        &s
+    };
+    if s == "-0" {
+        "0".to_owned()
+    } else {
+        s.to_owned()
+    }
+}
+
 /// `x` with 4 significant digits, in plain notation for 1e-3 ≤ |x| < 1e5, else `1.234e-6`.
 pub fn sig(x: f64, digits: usize) -> String {
     if !x.is_finite() {
@@ -11,13 +27,10 @@ pub fn sig(x: f64, digits: usize) -> String {
     }
     let a = x.abs();
     if (1e-3..1e5).contains(&a) {
-        let decimals = (digits as i32 - 1 - a.log10().floor() as i32).max(0) as usize;
-        let s = format!("{x:.decimals$}");
-        if s.contains('.') {
-            s.trim_end_matches('0').trim_end_matches('.').to_owned()
-        } else {
-            s
-        }
+        fixed(
+            x,
+            (digits as i32 - 1 - a.log10().floor() as i32).max(0) as usize,
+        )
     } else {
         let s = format!("{x:.p$e}", p = digits.saturating_sub(1));
         match s.split_once('e') {

@@ -180,7 +180,6 @@ fn mid(a: [f64; 2], b: [f64; 2]) -> [f64; 2] {
     [0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1])]
 }
 
-/// "x 0.15 m, y 0.1 m".
 /// "x 0.125 m, y -0.04 m": a model point to the view's resolution (`scale` px/m: the
 /// decimals of one pixel), in plain decimals; the pointer a pixel off the axis reads 0, not
 /// -5.642e-4.
@@ -190,20 +189,11 @@ pub fn coordinates(p: [f64; 2], scale: f64) -> String {
     } else {
         0
     };
-    let shown = |v: f64| {
-        let s = format!("{v:.decimals$}");
-        let s = if s.contains('.') {
-            s.trim_end_matches('0').trim_end_matches('.')
-        } else {
-            &s
-        };
-        if s == "-0" {
-            "0".to_owned()
-        } else {
-            s.to_owned()
-        }
-    };
-    format!("x {} m, y {} m", shown(p[0]), shown(p[1]))
+    format!(
+        "x {} m, y {} m",
+        super::format::fixed(p[0], decimals),
+        super::format::fixed(p[1], decimals)
+    )
 }
 
 /// "0.25 m at 30°".
