@@ -504,9 +504,7 @@ impl AppState {
                 // present mode (it has no undo button, and no way back to the lecture's model).
                 next.embed = on;
                 if on {
-                    next.present = true;
-                    next.tool = Tool::Select;
-                    next.pending_delete = None;
+                    next.lock();
                 } else if self.embed {
                     next.present = false;
                 }
@@ -676,8 +674,7 @@ impl AppState {
             Action::SetPresent(on) => {
                 next.present = on;
                 if on {
-                    next.tool = Tool::Select;
-                    next.pending_delete = None;
+                    next.lock();
                 }
                 next.status = None;
             }
@@ -752,6 +749,13 @@ impl AppState {
             }
         }
         (next != *self).then_some(next)
+    }
+
+    /// Present mode on: nothing is edited, so no tool but select and no delete pending.
+    fn lock(&mut self) {
+        self.present = true;
+        self.tool = Tool::Select;
+        self.pending_delete = None;
     }
 
     /// Another model opened: an undoable step (opening a model by mistake loses nothing), a
