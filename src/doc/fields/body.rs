@@ -86,6 +86,23 @@ fn set_rect_side(b: &mut BodyFile, k: usize, v: f64) {
     }
 }
 
+/// The field of one of a body's free motions: whether it moves along (or about) `axis`.
+macro_rules! free_flag {
+    ($key:literal, $label:literal, $applies:expr, $axis:expr) => {
+        Field {
+            key: $key,
+            label: $label,
+            unit: "",
+            applies: $applies,
+            derived: never,
+            access: Access::Flag {
+                get: |b| free(b, $axis),
+                set: |b, on, _| set_free(b, $axis, on),
+            },
+        }
+    };
+}
+
 pub(crate) const FIELDS: &[Field<BodyFile>] = &[
     Field {
         key: "mass",
@@ -220,61 +237,11 @@ pub(crate) const FIELDS: &[Field<BodyFile>] = &[
     },
     // Along the guide's turned axes x', y' when it has an angle (the frequency table names
     // them so too): one entry each way, the same key, whichever applies.
-    Field {
-        key: "free.x",
-        label: "moves along x",
-        unit: "",
-        applies: square,
-        derived: never,
-        access: Access::Flag {
-            get: |b| free(b, Axis::X),
-            set: |b, on, _| set_free(b, Axis::X, on),
-        },
-    },
-    Field {
-        key: "free.x",
-        label: "moves along x'",
-        unit: "",
-        applies: turned,
-        derived: never,
-        access: Access::Flag {
-            get: |b| free(b, Axis::X),
-            set: |b, on, _| set_free(b, Axis::X, on),
-        },
-    },
-    Field {
-        key: "free.y",
-        label: "moves along y",
-        unit: "",
-        applies: square,
-        derived: never,
-        access: Access::Flag {
-            get: |b| free(b, Axis::Y),
-            set: |b, on, _| set_free(b, Axis::Y, on),
-        },
-    },
-    Field {
-        key: "free.y",
-        label: "moves along y'",
-        unit: "",
-        applies: turned,
-        derived: never,
-        access: Access::Flag {
-            get: |b| free(b, Axis::Y),
-            set: |b, on, _| set_free(b, Axis::Y, on),
-        },
-    },
-    Field {
-        key: "free.rz",
-        label: "rotates",
-        unit: "",
-        applies: always,
-        derived: never,
-        access: Access::Flag {
-            get: |b| free(b, Axis::Rz),
-            set: |b, on, _| set_free(b, Axis::Rz, on),
-        },
-    },
+    free_flag!("free.x", "moves along x", square, Axis::X),
+    free_flag!("free.x", "moves along x'", turned, Axis::X),
+    free_flag!("free.y", "moves along y", square, Axis::Y),
+    free_flag!("free.y", "moves along y'", turned, Axis::Y),
+    free_flag!("free.rz", "rotates", always, Axis::Rz),
     Field {
         key: "guide_angle_deg",
         label: "guide angle",
