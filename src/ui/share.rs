@@ -178,10 +178,13 @@ pub fn SharePanel(props: &PanelProps) -> Html {
             // is selected instead, for Ctrl+C.
             let clipboard = js_sys::Reflect::get(&navigator, &"clipboard".into())
                 .is_ok_and(|c| !c.is_undefined() && !c.is_null());
-            if !clipboard {
-                if let Some(input) = link_ref.cast::<web_sys::HtmlInputElement>() {
+            let select = |link: &NodeRef| {
+                if let Some(input) = link.cast::<web_sys::HtmlInputElement>() {
                     input.select();
                 }
+            };
+            if !clipboard {
+                select(&link_ref);
                 copied.set(Some((url.clone(), false)));
                 return;
             }
@@ -189,8 +192,8 @@ pub fn SharePanel(props: &PanelProps) -> Html {
             let (url, copied, link_ref) = (url.clone(), copied.clone(), link_ref.clone());
             wasm_bindgen_futures::spawn_local(async move {
                 let ok = wasm_bindgen_futures::JsFuture::from(promise).await.is_ok();
-                if !ok && let Some(input) = link_ref.cast::<web_sys::HtmlInputElement>() {
-                    input.select();
+                if !ok {
+                    select(&link_ref);
                 }
                 copied.set(Some((url, ok)));
             });
