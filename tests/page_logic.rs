@@ -249,6 +249,29 @@ fn hidden_outputs_stay_with_their_curves_when_a_model_gets_its_first_output() {
     // Now the chart shows just the one new output: the hidden y curve is gone with the list.
     assert_eq!(chart_probes(&added.model()).len(), 1);
     assert!(added.view.hidden.is_empty(), "{:?}", added.view.hidden);
+    // Undoing the added output brings the first body's motions back, y still hidden; redo
+    // and undo again keep it so.
+    let undone = added.apply(Action::Undo).unwrap();
+    assert_eq!(undone.view.hidden, vec![y], "undo hides y again");
+    let redone = undone.apply(Action::Redo).unwrap();
+    assert!(redone.view.hidden.is_empty());
+    assert_eq!(redone.apply(Action::Undo).unwrap().view.hidden, vec![y]);
+    // An output the student adds is shown, even where the hidden curve was.
+    let on_y = hidden
+        .apply(Action::Apply(Edit::AddOutputOn {
+            body: 0,
+            at: None,
+            axis: Axis::Y,
+        }))
+        .unwrap();
+    assert_eq!(chart_probes(&on_y.model()).len(), 1);
+    assert!(on_y.view.hidden.is_empty(), "{:?}", on_y.view.hidden);
+    // Deleting the output by hand brings the motions back as they were drawn: all shown.
+    let deleted = added
+        .apply(Action::RequestDelete(Target::Output(0)))
+        .unwrap();
+    assert_eq!(chart_probes(&deleted.model()).len(), probes.len());
+    assert!(deleted.view.hidden.is_empty(), "{:?}", deleted.view.hidden);
 }
 
 #[wasm_bindgen_test(unsupported = test)]
@@ -1180,4 +1203,36 @@ fn a_rounded_frequency_in_the_description_is_explained() {
             assert!(n.contains("mode "), "{}: {n}", entry.slug);
         }
     }
+}
+
+#[wasm_bindgen_test(unsupported = test)]
+fn a_hidden_output_stays_hidden_while_its_body_is_dragged_and_edited() {
+    // The opening model's outputs are points on its block: a drag moves them with it, a
+    // field moves one; the curve is the same output and stays hidden.
+    let s = AppState::initial();
+    assert!(chart_probes(&s.model()).len() >= 2);
+    let hidden = s.apply(Action::ToggleOutput(1)).unwrap();
+    let mut t = hidden.apply(Action::BeginGesture).unwrap();
+    for k in 1..=3 {
+        t = t
+            .apply(Action::Preview(Edit::MoveBody {
+                body: 0,
+                by: [0.01 * k as f64, 0.0],
+            }))
+            .unwrap();
+        assert_eq!(t.view.hidden, vec![1], "frame {k} of the drag");
+    }
+    let done = t.apply(Action::CommitGesture).unwrap();
+    assert_eq!(done.view.hidden, vec![1]);
+    let undone = done.apply(Action::Undo).unwrap();
+    assert_eq!(undone.view.hidden, vec![1], "after undo");
+    let moved = undone
+        .apply(Action::Edit {
+            target: Target::Output(1),
+            key: "at.x".into(),
+            text: "0.123".into(),
+        })
+        .unwrap();
+    assert_ne!(moved.file, undone.file, "the field moved the output");
+    assert_eq!(moved.view.hidden, vec![1], "after its point is typed");
 }

@@ -126,6 +126,9 @@ pub struct View {
     pub log_scale: bool,
     /// Outputs hidden from the chart, by index in [`chart_probes`].
     pub hidden: Vec<usize>,
+    /// Hidden curves that an edit took off the chart (the default outputs when the model got
+    /// its first own output, a deleted output), so that undoing the edit hides them again.
+    pub hidden_gone: Vec<ProbeId>,
     /// The sweep player is running the excitation frequency through the range.
     pub sweeping: bool,
 }
@@ -554,7 +557,7 @@ impl AppState {
                         if file == *self.file {
                             return None;
                         }
-                        let mut replaced = self.replaced(file, model);
+                        let mut replaced = self.replaced(file, model, false);
                         replaced.status = None;
                         return Some(replaced);
                     }
@@ -573,7 +576,7 @@ impl AppState {
                     next.gesture = None;
                 } else {
                     let model = Model::check(&base.file).ok()?;
-                    next = self.replaced((*base.file).clone(), model);
+                    next = self.replaced((*base.file).clone(), model, true);
                     next.file = base.file.clone();
                     next.gesture = None;
                 }
@@ -799,10 +802,12 @@ impl AppState {
 
     /// The state with a new document, `model` being its checked form; view settings that
     /// depend on the model are brought back into range, and hidden outputs follow their
-    /// outputs when the list changes.
-    fn replaced(&self, file: ModelFile, model: Model) -> AppState {
+    /// outputs when the list changes (`restoring`: the change is a step of undo or redo,
+    /// which hides again the curves its edit took away while hidden).
+    fn replaced(&self, file: ModelFile, model: Model, restoring: bool) -> AppState {
         let mut next = self.clone();
-        next.view.hidden = remap_hidden(&self.model, &model, &self.view.hidden);
+        (next.view.hidden, next.view.hidden_gone) =
+            remap_hidden(&self.model, &model, &self.view, restoring);
         next.file = Rc::new(file);
         next.revision += 1;
         next.edit_error = None;
@@ -828,7 +833,7 @@ impl AppState {
     fn restored(self, snapshot: Snapshot) -> Option<AppState> {
         let model = Model::check(&snapshot.file).ok()?;
         let other_model = snapshot.source != self.source;
-        let mut next = self.replaced((*snapshot.file).clone(), model);
+        let mut next = self.replaced((*snapshot.file).clone(), model, true);
         next.file = snapshot.file;
         if other_model {
             next.view = default_view(&next.model);
@@ -871,8 +876,13 @@ impl AppState {
         }
         match Model::check(&file) {
             Ok(model) => {
-                let mut next = self.replaced(file, model);
+                let mut next = self.replaced(file, model, false);
                 next.status = None;
+                if let Edit::AddOutput { .. } | Edit::AddOutputOn { .. } = edit {
+                    // An output the student adds is drawn, even where a hidden curve was.
+                    let new = next.model.outputs.len().saturating_sub(1);
+                    next.view.hidden.retain(|&h| h != new);
+                }
                 if record {
                     next.history.record(self.snapshot());
                 }
@@ -936,7 +946,9 @@ pub fn empty_model() -> ModelFile {
 }
 
 /// The identity of a chart curve across edits: the body's id, the point and the axis.
-fn probe_identity(model: &Model, p: &Probe) -> (String, [u64; 2], Axis) {
+pub type ProbeId = (String, [u64; 2], Axis);
+
+fn probe_identity(model: &Model, p: &Probe) -> ProbeId {
     let id = model
         .bodies
         .get(p.body)
@@ -945,28 +957,64 @@ fn probe_identity(model: &Model, p: &Probe) -> (String, [u64; 2], Axis) {
     (id, p.at.map(f64::to_bits), p.axis)
 }
 
-/// Hidden chart outputs after the model changes from `old` to `new`: each keeps being hidden
-/// if its curve is still shown, wherever it is in the new list.
-fn remap_hidden(old: &Model, new: &Model, hidden: &[usize]) -> Vec<usize> {
-    if hidden.is_empty() {
-        return Vec::new();
+/// Hidden chart outputs after the model changes from `old` to `new`, and the hidden curves
+/// the change took off the chart: each hidden curve keeps being hidden wherever it is in the
+/// new list (by its body, point and axis when outputs come or go; by its place in the list
+/// when the list is the same and one of its outputs or bodies was edited). A curve hidden before an edit took it away comes back hidden when the edit is
+/// undone (`restoring`), and shown when another edit brings it back.
+fn remap_hidden(
+    old: &Model,
+    new: &Model,
+    view: &View,
+    restoring: bool,
+) -> (Vec<usize>, Vec<ProbeId>) {
+    if view.hidden.is_empty() && view.hidden_gone.is_empty() {
+        return (Vec::new(), Vec::new());
     }
+    // The same list (an output or a body moved, renamed, turned): the same curves.
     let old_probes = chart_probes(old);
-    let new_probes: Vec<_> = chart_probes(new)
-        .iter()
-        .map(|p| probe_identity(new, p))
-        .collect();
-    let kept: Vec<usize> = hidden
+    let new_probes = chart_probes(new);
+    let curve = |m: &Model, p: &Probe| (m.bodies.get(p.body).map(|b| b.id.clone()), p.axis);
+    let same_list = old.outputs.len() == new.outputs.len()
+        && old_probes.len() == new_probes.len()
+        && (!old.outputs.is_empty()
+            || old_probes
+                .iter()
+                .zip(&new_probes)
+                .all(|(p, q)| curve(old, p) == curve(new, q)));
+    if same_list {
+        return (view.hidden.clone(), view.hidden_gone.clone());
+    }
+    let new_ids: Vec<ProbeId> = new_probes.iter().map(|p| probe_identity(new, p)).collect();
+    let mut hidden_ids: Vec<ProbeId> = view
+        .hidden
         .iter()
         .filter_map(|&h| old_probes.get(h))
-        .filter_map(|p| {
-            let id = probe_identity(old, p);
-            new_probes.iter().position(|q| *q == id)
-        })
+        .map(|p| probe_identity(old, p))
         .collect();
-    // In order, once each.
-    (0..new_probes.len()).filter(|k| kept.contains(k)).collect()
+    if restoring {
+        hidden_ids.extend(view.hidden_gone.iter().cloned());
+    }
+    let hidden = (0..new_ids.len())
+        .filter(|&k| hidden_ids.contains(&new_ids[k]))
+        .collect();
+    let mut gone: Vec<ProbeId> = Vec::new();
+    for id in hidden_ids
+        .into_iter()
+        .chain(view.hidden_gone.iter().cloned())
+    {
+        if !new_ids.contains(&id) && !gone.contains(&id) {
+            gone.push(id);
+        }
+    }
+    // The most recent ones: a student hides a handful of curves, not hundreds.
+    let extra = gone.len().saturating_sub(HIDDEN_GONE_LIMIT);
+    gone.drain(..extra);
+    (hidden, gone)
 }
+
+/// Hidden curves kept for undo after an edit took them off the chart.
+const HIDDEN_GONE_LIMIT: usize = 32;
 
 /// The message to show next to field `key` of `target`: the issue about that field if the
 /// checker found one, else the first issue with its location.
@@ -1038,6 +1086,7 @@ fn default_view(model: &Model) -> View {
         quantity: Quantity::Displacement,
         log_scale: true,
         hidden: Vec::new(),
+        hidden_gone: Vec::new(),
         sweeping: false,
     }
 }
