@@ -5,9 +5,12 @@
 mod common;
 
 use damperlab::doc::{Action, AppState, DesignTarget, Designer};
-use damperlab::draw::design::{outline_point, parse_speed, plan, resolved};
+use damperlab::draw::design::{
+    no_band_text, outline_point, parse_speed, plan, reduction_text, resolved,
+};
 use damperlab::model::Model;
 use damperlab::solver::Analysis;
+use damperlab::solver::effect::Comparison;
 use wasm_bindgen_test::wasm_bindgen_test;
 
 fn open(slug: &str) -> (damperlab::model::ModelFile, Model, Analysis) {
@@ -275,4 +278,34 @@ fn the_reported_output_is_the_one_the_mode_moves() {
         output_for_mode(&probes, (&model, &a), 0, 1, 90.0),
         horizontal
     );
+}
+
+#[wasm_bindgen_test(unsupported = test)]
+fn figures_against_a_baseline_speak_of_the_baseline_not_of_a_damper() {
+    // A pinned baseline may differ from the model by a stiffer spring, not a damper: its
+    // figures may not say "with the damper". A preview's figures are of the damper.
+    let c = |before, after| Comparison {
+        frequency_hz: 5.0,
+        before,
+        after,
+    };
+    let worse = c(Some(1.0), Some(2.0));
+    assert_eq!(
+        reduction_text(&worse, false),
+        "-100 % (-6.02 dB): worse with the damper"
+    );
+    assert_eq!(
+        reduction_text(&worse, true),
+        "-100 % (-6.02 dB): worse than the baseline"
+    );
+    for (comparison, want) in [
+        (c(Some(1.0), None), "this model's response is unbounded"),
+        (c(Some(0.0), Some(1.0)), "does not move in the baseline"),
+    ] {
+        let text = reduction_text(&comparison, true);
+        assert!(text.contains(want), "{text}");
+        assert!(!text.contains("damper"), "{text}");
+    }
+    assert!(!no_band_text(true).contains("damper"));
+    assert!(no_band_text(false).contains("the damper does not halve"));
 }

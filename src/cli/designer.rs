@@ -202,7 +202,7 @@ pub(super) fn text(design: &DamperDesign, effect: &DesignEffect, table: &mut Tab
                 fmt_num(b.width_hz())
             )
         }
-        None => "none: the damper does not halve the response at the target".to_owned(),
+        None => crate::draw::design::no_band_text(false).to_owned(),
     };
     table.row(vec![
         "band where |after| ≤ ½|before|".into(),

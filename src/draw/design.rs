@@ -484,25 +484,42 @@ pub fn output_for_mode(
     }
 }
 
-/// "98.7 % (37.8 dB)", or why there is no figure.
-pub fn reduction_text(c: &Comparison) -> String {
+/// "98.7 % (37.8 dB)", or why there is no figure; `baseline`: the comparison is of the model
+/// against a pinned baseline (which the model may differ from by other changes than a damper),
+/// else of a damper's preview against the model.
+pub fn reduction_text(c: &Comparison, baseline: bool) -> String {
+    let (worse, unbounded, still) = if baseline {
+        (
+            ": worse than the baseline",
+            "none: this model's response is unbounded here (an undamped resonance)",
+            "none: the output does not move in the baseline",
+        )
+    } else {
+        (
+            ": worse with the damper",
+            "none: the response with the damper is unbounded here (an undamped resonance)",
+            "none: the output does not move without the damper",
+        )
+    };
     match (c.reduction(), c.reduction_db()) {
         (Some(r), Some(db)) => format!(
             "{} % ({} dB){}",
             sig(100.0 * r, 3),
             sig(db, 3),
-            if r < 0.0 {
-                ": worse with the damper"
-            } else {
-                ""
-            }
+            if r < 0.0 { worse } else { "" }
         ),
         (Some(r), None) => format!("{} %: the output stands still", sig(100.0 * r, 3)),
-        (None, _) if c.after.is_none() => {
-            "none: the response with the damper is unbounded here (an undamped resonance)"
-                .to_owned()
-        }
-        (None, _) => "none: the output does not move without the damper".to_owned(),
+        (None, _) if c.after.is_none() => unbounded.to_owned(),
+        (None, _) => still.to_owned(),
+    }
+}
+
+/// Why there is no effective band: the response is nowhere halved around the target.
+pub fn no_band_text(baseline: bool) -> &'static str {
+    if baseline {
+        "none: this model does not halve the baseline's response at the target"
+    } else {
+        "none: the damper does not halve the response at the target"
     }
 }
 

@@ -11,7 +11,7 @@ use super::StateHandle;
 use super::results::Results;
 use crate::doc::designer::{MASS_RATIO_RANGE, MISTUNE_RANGE};
 use crate::doc::{Action, DesignTarget, Designer, Tool};
-use crate::draw::design::{band_text, hz_rpm, parse_speed, reduction_text};
+use crate::draw::design::{band_text, hz_rpm, no_band_text, parse_speed, reduction_text};
 use crate::draw::format::sig;
 
 #[derive(Properties, PartialEq)]
@@ -336,7 +336,7 @@ fn effects_block(r: &Results, state: &StateHandle, den_hartog: bool) -> Html {
             let (band, low, high) = match &e.band {
                 Ok(Some(b)) => (band_text(b), sig(b.low_hz(), 6), sig(b.high_hz(), 6)),
                 Ok(None) => (
-                    "none: the damper does not halve the response at the target".to_owned(),
+                    no_band_text(!view.preview).to_owned(),
                     String::new(),
                     String::new(),
                 ),
@@ -355,7 +355,7 @@ fn effects_block(r: &Results, state: &StateHandle, den_hartog: bool) -> Html {
             html! {
                 <dl class="designer-effect-figures">
                     <dt>{ format!("reduction at {at}") }</dt>
-                    <dd id="designer-reduction" data-reduction={c.reduction().map(|v| v.to_string()).unwrap_or_default()}>{ reduction_text(c) }</dd>
+                    <dd id="designer-reduction" data-reduction={c.reduction().map(|v| v.to_string()).unwrap_or_default()}>{ reduction_text(c, !view.preview) }</dd>
                     <dt>{ "effective band (|after| ≤ ½ |before|, shaded on the chart)" }</dt>
                     <dd id="designer-band" data-low-hz={low} data-high-hz={high}>{ band }</dd>
                 </dl>
