@@ -1595,3 +1595,43 @@ fn a_guides_turn_handle_is_clear_of_the_grips() {
         }
     }
 }
+
+#[wasm_bindgen_test(unsupported = test)]
+fn an_outline_given_back_to_a_point_has_the_size_of_its_inertia() {
+    // Removing the outline needs a typed inertia (or the model is refused); giving one back
+    // draws the outline of that inertia, not a 0.1 m square the student then has to find.
+    let field = |s: &AppState, key: &str, text: &str| {
+        let t = apply(
+            s,
+            Action::Edit {
+                target: Target::Body(0),
+                key: key.into(),
+                text: text.into(),
+            },
+        );
+        assert!(t.edit_error.is_none(), "{key} = {text}: {:?}", t.edit_error);
+        t
+    };
+    let s = AppState::initial();
+    let m = s.file.bodies[0].mass;
+    let j = 0.1;
+    let point = field(&field(&s, "inertia", "0.1"), "shape", "none");
+    assert_eq!(point.file.bodies[0].shape, None);
+    let square = field(&point, "shape", "rect");
+    let Some(Shape::Rect([w, h])) = square.file.bodies[0].shape else {
+        panic!("{:?}", square.file.bodies[0].shape)
+    };
+    assert_eq!(w, h);
+    // A square's inertia about its centre: m (w² + h²) / 12.
+    assert!((m * (w * w + h * h) / 12.0 / j - 1.0).abs() < 1e-12, "{w}");
+    let disc = field(&point, "shape", "circle");
+    let Some(Shape::Circle(r)) = disc.file.bodies[0].shape else {
+        panic!("{:?}", disc.file.bodies[0].shape)
+    };
+    assert!((m * r * r / 2.0 / j - 1.0).abs() < 1e-12, "{r}");
+    assert_eq!(
+        square.file.bodies[0].inertia,
+        Some(j),
+        "the typed inertia stays"
+    );
+}

@@ -36,19 +36,25 @@ fn shape_kind(b: &BodyFile) -> String {
 }
 
 fn set_shape_kind(b: &mut BodyFile, kind: &str, _: &Ctx) -> Result<(), String> {
-    let size = match b.shape {
-        Some(Shape::Rect([w, h])) => w.max(h),
-        Some(Shape::Circle(r)) => 2.0 * r,
-        None => 0.1,
+    // A point given an outline again: the outline of its typed inertia (a square of side
+    // √(6J/m), a disc of radius √(2J/m)), not a fixed size the student then has to find.
+    let of_inertia = |k: f64| {
+        let side = b.inertia.map(|j| (k * j / b.mass).sqrt());
+        side.filter(|s| s.is_finite() && *s > 0.0).unwrap_or(0.1)
+    };
+    let (side, radius) = match b.shape {
+        Some(Shape::Rect([w, h])) => (w.max(h), 0.5 * w.max(h)),
+        Some(Shape::Circle(r)) => (2.0 * r, r),
+        None => (of_inertia(6.0), of_inertia(2.0)),
     };
     b.shape = match kind {
         "rect" => Some(match b.shape {
             Some(s @ Shape::Rect(_)) => s,
-            _ => Shape::Rect([size, size]),
+            _ => Shape::Rect([side, side]),
         }),
         "circle" => Some(match b.shape {
             Some(s @ Shape::Circle(_)) => s,
-            _ => Shape::Circle(0.5 * size),
+            _ => Shape::Circle(radius),
         }),
         _ => None,
     };
