@@ -581,3 +581,15 @@ fn link_lengths_of_the_builtin_models() {
         }
     }
 }
+
+#[wasm_bindgen_test(unsupported = test)]
+fn a_number_beyond_f64_in_a_link_is_named_as_such() {
+    let text = damperlab::catalog::get("paper-block")
+        .unwrap()
+        .json
+        .replacen("\"mass\": 10.0", "\"mass\": 1e400", 1);
+    assert!(text.contains("1e400"));
+    let e = share::decode(&link_of_json(&text)).unwrap_err().to_string();
+    assert!(e.contains("out of range") && e.contains("1e+400"), "{e}");
+    assert!(!e.contains("null"), "{e}");
+}
