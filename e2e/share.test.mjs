@@ -152,6 +152,8 @@ test("a corrupted or too-new link says what is wrong, and the model the page had
     await p2.waitForSelector("#notice-back-to-own");
     assert.match(await p2.locator("#notice").textContent(), /your own is kept/);
     assert.equal((await model(p2)).bodies[0].mass, 11);
+    await p2.waitForTimeout(300);
+    assert.equal(await p2.evaluate(() => location.hash), new URL(good).hash, "the address keeps the link it opened");
     // Editing the shared model does not overwrite the student's own.
     await p2.click("#part-body1");
     await p2.locator("#field-body1-mass").fill("0.7");
@@ -170,6 +172,12 @@ test("a corrupted or too-new link says what is wrong, and the model the page had
     await p2.locator("#field-body1-mass").press("Enter");
     await p2.waitForTimeout(700);
     assert.match(await p2.evaluate(() => localStorage.getItem("damperlab.autosave")), /"mass":13/);
+    // The edited model is no longer the link's: the address drops it, and the same link
+    // pasted again opens its model again (the address would not change, and nothing did).
+    assert.equal(await p2.evaluate(() => location.hash), "");
+    await p2.evaluate((g) => { location.hash = new URL(g).hash; }, good);
+    await p2.waitForFunction(() => JSON.parse(window.__damperlab.model()).bodies[1].mass !== 0.8);
+    assert.equal((await model(p2)).bodies[0].mass, 11);
     await p2.click("#notice-back-to-own");
     await p2.waitForFunction(() => JSON.parse(window.__damperlab.model()).bodies[0].mass === 13);
   } finally {

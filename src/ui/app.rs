@@ -497,11 +497,28 @@ pub fn App() -> Html {
         });
     }
 
+    // The model of the link in the address, while the page shows it: once the student edits
+    // it (or opens another), the address no longer says what the page shows, and the fragment
+    // is taken off, so that the same link pasted again opens its model again.
+    let linked = use_mut_ref(|| share::linked_file(&share::fragment()));
+    {
+        let (linked, file) = (linked.clone(), state.file.clone());
+        let settled = state.gesture.is_none() && !state.embed;
+        use_effect_with((revision, settled), move |_| {
+            let edited = linked.borrow().as_ref().is_some_and(|f| *f != *file);
+            if settled && edited {
+                *linked.borrow_mut() = None;
+                share::forget_fragment();
+            }
+        });
+    }
+
     // A link pasted into the address of the open page opens too.
     {
         let (dispatcher, latest) = (state.dispatcher(), latest.clone());
         use_effect_with((), move |_| {
             let on_hash = Closure::<dyn FnMut()>::new(move || {
+                *linked.borrow_mut() = share::linked_file(&share::fragment());
                 for action in share::open_fragment(&latest.borrow(), &share::fragment()) {
                     dispatcher.dispatch(action);
                 }

@@ -4,11 +4,13 @@
 //! part (the address, the clipboard, the notices). Opening a shared model never overwrites the
 //! student's own autosaved one: the page says so and offers the way back.
 
+use wasm_bindgen::JsValue;
 use yew::prelude::*;
 
 use super::StateHandle;
 use super::header::download;
 use crate::doc::{Action, Animation, AppState, Notice, Offer, Source, View};
+use crate::model::ModelFile;
 use crate::share::{self, LinkView, qr};
 use crate::solver::Quantity;
 
@@ -60,6 +62,19 @@ fn page_address() -> String {
     match href.split_once('#') {
         Some((base, _)) => base.to_owned(),
         None => href,
+    }
+}
+
+/// The model a fragment carries, if it carries one that opens.
+pub fn linked_file(fragment: &str) -> Option<ModelFile> {
+    Some(share::decode(fragment).ok()?.model?.file)
+}
+
+/// Takes the fragment off the address (without a reload or a `hashchange`): the page no longer
+/// shows the link's model, and the same link pasted again then opens it again.
+pub fn forget_fragment() {
+    if let Some(history) = web_sys::window().and_then(|w| w.history().ok()) {
+        let _ = history.replace_state_with_url(&JsValue::NULL, "", Some(&page_address()));
     }
 }
 
