@@ -381,10 +381,21 @@ fn draw_item(pen: &mut Pen, item: &Item, legibility: Legibility) -> Result<(), J
                 Align::Left => "left",
                 Align::Right => "right",
             });
-            if matches!(
-                item.style,
-                Style::BodyLabel | Style::DraftLabel | Style::ShareLabel
-            ) {
+            if item.style == Style::DraftLabel {
+                // The drag's read-out on a card of its own: it passes over the parts' names,
+                // whose halos would let the two texts run into one.
+                let width = ctx.measure_text(text)?.width();
+                let left = match align {
+                    Align::Centre => at[0] - 0.5 * width,
+                    Align::Left => at[0],
+                    Align::Right => at[0] - width,
+                };
+                pen.fill("rgba(255, 255, 255, 0.94)");
+                ctx.fill_rect(left - 4.0, at[1] - 0.7 * px, width + 8.0, 1.4 * px);
+                pen.width(1.0);
+                pen.stroke("rgba(13, 34, 54, 0.35)");
+                ctx.stroke_rect(left - 4.0, at[1] - 0.7 * px, width + 8.0, 1.4 * px);
+            } else if matches!(item.style, Style::BodyLabel | Style::ShareLabel) {
                 // A halo keeps the name readable over springs and outlines.
                 pen.width(3.0);
                 pen.stroke("rgba(255, 255, 255, 0.85)");
