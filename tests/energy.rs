@@ -345,7 +345,20 @@ fn sensitivities_in_hertz() {
             }
         }
     }
-    assert!(e.sensitivities(0).iter().all(|s| s.hz_per_factor > 0.0));
+    // Mode 1 sways and rocks the block on its bushings; the vertical damper takes no part
+    // (by symmetry), and its spring no strain: stiffening it does not move that frequency.
+    for s in e.sensitivities(0) {
+        let name = &m.springs[s.spring].id;
+        if name == "damper-spring" {
+            assert!(
+                s.hz_per_factor.abs() <= 1e-12,
+                "{name}: {}",
+                s.hz_per_factor
+            );
+        } else {
+            assert!(s.hz_per_factor > 0.1, "{name}: {}", s.hz_per_factor);
+        }
+    }
 }
 
 /// A repeated frequency: a disc on one isotropic bushing at its centre has equal x and y
@@ -536,5 +549,68 @@ fn soft_modes_beside_a_stiff_joint_keep_their_own_shares() {
             i + 1,
             springs
         );
+    }
+}
+
+#[wasm_bindgen_test(unsupported = test)]
+fn an_axis_aligned_coil_couples_nothing_sideways() {
+    // A free body on one vertical coil: no spring resists or couples its sideways motion or
+    // its rotation about the coil's line. cos 90° in doubles is 6.1e-17, which used to give
+    // K_xy = 122.5e-15 and a "coupling 1" of round-off over round-off.
+    let m = model(
+        r#"{"format":"damperlab-model","version":1,
+        "bodies":[{"id":"b","mass":2.0,"position":[0,0],"shape":{"rect":[0.2,0.1]}}],
+        "springs":[{"id":"c","kind":"coil","from":"ground","to":"b","from_at":[0,-0.2],"to_at":[0,-0.05],"k":2000},
+                   {"id":"h","kind":"coil","from":"ground","to":"b","from_at":[-0.3,0],"to_at":[-0.1,0],"k":500},
+                   {"id":"d","kind":"coil","from":"b","to":"ground","from_at":[0,0.05],"to_at":[0,0.3],"k":100}]}"#,
+    );
+    let a = Analysis::new(&m).unwrap();
+    let k = &a.assembly.stiffness;
+    let (x, y, rz) = (0, 1, 2);
+    // Exactly: k_x = 500 (the horizontal coil), k_y = 2100, k_xy = 0; the rotation is held by
+    // neither (both lines pass through the centre), so K_rz,rz = 0 and K_x,rz = K_y,rz = 0.
+    assert_eq!(k[(x, x)], 500.0);
+    assert_eq!(k[(y, y)], 2100.0);
+    for (i, j) in [(x, y), (x, rz), (y, rz), (rz, rz)] {
+        assert_eq!(k[(i, j)], 0.0, "K[{i}][{j}]");
+        assert_eq!(k[(j, i)], 0.0, "K[{j}][{i}]");
+    }
+    let u = uncoupled(&a.assembly);
+    assert_eq!(u[x].coupling, None, "{:?}", u[x]);
+    assert_eq!(u[y].coupling, None, "{:?}", u[y]);
+}
+
+#[wasm_bindgen_test(unsupported = test)]
+fn sin_cos_is_exact_at_quarter_turns_and_plain_elsewhere() {
+    use damperlab::model::sin_cos;
+    for (deg, want) in [
+        (0.0, (0.0, 1.0)),
+        (90.0, (1.0, 0.0)),
+        (180.0, (0.0, -1.0)),
+        (270.0, (-1.0, 0.0)),
+        (-90.0, (-1.0, 0.0)),
+        (360.0, (0.0, 1.0)),
+        (450.0, (1.0, 0.0)),
+        (-180.0, (0.0, -1.0)),
+    ] {
+        let (s, c) = sin_cos(f64::to_radians(deg));
+        assert_eq!((s, c), want, "{deg}°");
+        assert_eq!(s * s + c * c, 1.0);
+    }
+    assert_eq!(
+        sin_cos(1.0f64.atan2(0.0)),
+        (1.0, 0.0),
+        "atan2 of a vertical coil"
+    );
+    assert_eq!(sin_cos(0.0f64.atan2(-1.0)), (0.0, -1.0));
+    for theta in [
+        0.3,
+        1.0e-12,
+        45f64.to_radians(),
+        89.9f64.to_radians(),
+        -2.5,
+        1e6,
+    ] {
+        assert_eq!(sin_cos(theta), theta.sin_cos(), "{theta}");
     }
 }

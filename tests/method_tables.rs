@@ -158,28 +158,30 @@ fn paper_block_by_hand() {
     assert_close(k[(0, 2)], 500.0, 1e-12);
     assert_close(k[(2, 2)], 369.5, 1e-12);
     assert_close(k[(1, 3)], -710.0, 1e-12);
-    // The cancellation leaves rounding (±1065 computed as 7100 · ∓0.15): greyed.
-    assert!(k[(1, 2)].abs() < 1e-12);
-    assert_eq!(s.stiffness.emphasis(1, 2), Emphasis::Small);
-    // The two bushings make it up; the coil adds its cos 90° rounding, not significant.
+    // The two bushings cancel exactly (7100 · ∓0.15), and the vertical coil, whose line runs
+    // through the centre, adds nothing: a blank zero, made of two contributions that cancel.
+    assert_eq!(k[(1, 2)], 0.0);
+    assert_eq!(s.stiffness.emphasis(1, 2), Emphasis::Zero);
     let y_rz = s.entry_sources(1, 2);
-    assert_eq!(y_rz.iter().map(|e| e.spring).collect::<Vec<_>>(), [0, 1, 2]);
+    assert_eq!(y_rz.iter().map(|e| e.spring).collect::<Vec<_>>(), [0, 1]);
     assert_close(y_rz[0].value, -1065.0, 1e-12);
     assert_close(y_rz[1].value, 1065.0, 1e-12);
-    assert!(y_rz[0].significant && y_rz[1].significant && !y_rz[2].significant);
+    assert!(y_rz[0].significant && y_rz[1].significant);
     assert!(
         y_rz.iter().all(|e| e.fraction.is_none()),
         "the bushings cancel"
     );
-    // Without the damper's vertical coil nothing couples the block's x and y: an exact,
-    // blank zero that no spring makes up. (With it, its cos 90° leaves rounding there.)
+    // Nothing couples the block's x and y, with the damper's vertical coil or without: an
+    // exact, blank zero that no spring makes up. (cos 90° in doubles, 6.1e-17, used to leave
+    // rounding there and in the coil's row of A; the coil's direction is exact now.)
     let (_, plain, pa) = builtin("paper-block");
     let ps = MethodSteps::new(&plain, &pa.assembly, &pa.modes);
-    assert_eq!(ps.stiffness.values[(0, 1)], 0.0);
-    assert_eq!(ps.stiffness.cell(0, 1).text, "");
-    assert_eq!(ps.stiffness.emphasis(0, 1), Emphasis::Zero);
-    assert!(ps.entry_sources(0, 1).is_empty());
-    assert!(k[(0, 1)].abs() < 1e-12 && s.stiffness.emphasis(0, 1) == Emphasis::Small);
+    for (steps, name) in [(&ps, "paper-block"), (&s, "paper-block-damper")] {
+        assert_eq!(steps.stiffness.values[(0, 1)], 0.0, "{name}");
+        assert_eq!(steps.stiffness.cell(0, 1).text, "", "{name}");
+        assert_eq!(steps.stiffness.emphasis(0, 1), Emphasis::Zero, "{name}");
+        assert!(steps.entry_sources(0, 1).is_empty(), "{name}");
+    }
     let x_rz: Vec<_> = s
         .entry_sources(0, 2)
         .into_iter()
@@ -190,19 +192,24 @@ fn paper_block_by_hand() {
         assert_close(e.value, 250.0, 1e-12);
         assert_close(e.fraction.unwrap(), 0.5, 1e-12);
     }
-    // The vertical coil: its axial row has cos 90° ≈ 6e-17 in block.x, a rounding-sized
-    // coupling that is greyed and not counted as one of its entries.
+    // The vertical coil: its axial row is (0, −1, 0 | 1) in block.x, block.y, block.rz and
+    // damper.y, with an exact zero for block.x.
     let coil = &s.springs[2];
     assert_eq!(
         coil.a.row_names,
         ["damper-spring.axial", "damper-spring.y", "damper-spring.r"]
     );
-    assert_eq!(coil.a.emphasis(0, 0), Emphasis::Small);
+    assert_eq!(coil.a.values[(0, 0)], 0.0);
+    assert_eq!(coil.a.emphasis(0, 0), Emphasis::Zero);
     assert_eq!(coil.a.cell(0, 1).text, "-1");
     assert_eq!(coil.a.cell(0, 3).text, "1");
     assert_eq!(s.spring_entries(2), [(1, 1), (1, 3), (3, 1), (3, 3)]);
-    assert_ne!(k[(0, 3)], 0.0, "the rounding is there");
-    assert_eq!(s.stiffness.emphasis(0, 3), Emphasis::Small);
+    assert_eq!(
+        k[(0, 3)],
+        0.0,
+        "the vertical coil does not join block.x and damper.y"
+    );
+    assert_eq!(s.stiffness.emphasis(0, 3), Emphasis::Zero);
     assert_eq!(s.stiffness.emphasis(0, 2), Emphasis::Normal);
     assert_eq!(s.stiffness.cell(2, 2).text, "369.5");
     assert_eq!(s.stiffness.cell(1, 1).text, "14.91e3");

@@ -744,7 +744,8 @@ impl Checker<'_> {
                     // Two masses counter-rotating, phased about ψ: 2 m e ω² cos(ωt + φ) along ψ.
                     let psi = self.angle(location, "direction_deg", l.direction_deg)?;
                     let f = rotor * (2.0 * me);
-                    [f * psi.cos(), f * psi.sin(), C64::new(0.0, 0.0)]
+                    let (sin, cos) = super::sin_cos(psi);
+                    [f * cos, f * sin, C64::new(0.0, 0.0)]
                 } else {
                     // One mass: m e ω² (cos, ±sin)(ωt + φ) = Re(m e ω² (1, ∓i) e^{i(ωt+φ)}).
                     let sign = match l.spin.unwrap_or(Spin::Ccw) {

@@ -44,7 +44,7 @@ impl DofMap {
         let mut basis = Vec::with_capacity(bodies.len());
         for (j, b) in bodies.iter().enumerate() {
             first.push(dofs.len());
-            let (c, s) = (b.guide_angle.cos(), b.guide_angle.sin());
+            let (s, c) = crate::model::sin_cos(b.guide_angle);
             let turned = b.guide_angle != 0.0;
             let mut columns = Vec::with_capacity(3);
             for axis in b.free_axes() {
@@ -131,7 +131,7 @@ pub struct LinkRows {
 
 impl LinkRows {
     fn new(map: &DofMap, bodies: &[Body], link: &Link) -> LinkRows {
-        let (c, s) = (link.angle.cos(), link.angle.sin());
+        let (s, c) = crate::model::sin_cos(link.angle);
         let mut dofs = Vec::new();
         let mut rows: [Vec<f64>; 3] = Default::default();
         for (end, sign) in [(link.from, -1.0), (link.to, 1.0)] {

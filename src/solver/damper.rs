@@ -199,7 +199,8 @@ pub fn design_damper(
     };
     let elastic: Vec<usize> = (0..modes.len()).filter(|&i| !modes.rigid[i]).collect();
     let psi = request.direction_deg.to_radians();
-    let n = [psi.cos(), psi.sin()];
+    let (sin, cos) = crate::model::sin_cos(psi);
+    let n = [cos, sin];
     let map = asm.dofs.point_map(&model.bodies, request.body, request.at);
     let total_mass: f64 = model.bodies.iter().map(|b| b.mass).sum();
     // How far the point moves along n in mode k (mass-normalised), and whether that is a
@@ -358,7 +359,8 @@ pub fn add_damper(
 ) -> (ModelFile, String) {
     let host = &model.bodies[request.body];
     let psi = request.direction_deg.to_radians();
-    let n = [psi.cos(), psi.sin()];
+    let (sin, cos) = crate::model::sin_cos(psi);
+    let n = [cos, sin];
     // Size the damper body's drawing after its host, and hang it one size beyond the mount.
     let host_size = match file.bodies.get(request.body).and_then(|b| b.shape) {
         Some(Shape::Rect([w, h])) => w.max(h),
