@@ -141,6 +141,16 @@ fn near_resonance_with_dashpots() {
         "{n:?}"
     );
     assert!(n.damping_ratio > 0.0 && n.damping_ratio < 0.01, "{n:?}");
+    // The page names the damped resonance and the natural frequency the table lists, which
+    // differ here by far more than the ±5 %.
+    assert_eq!(n.natural_frequency_hz, a.modes.frequency_hz(n.mode - 1));
+    assert!((n.natural_frequency_hz / n.mode_frequency_hz - 1.0).abs() > 0.05);
+    let words = &damperlab::draw::periodic::near_resonance_warnings(&p.near_resonance)[0];
+    let natural = damperlab::draw::format::sig(n.natural_frequency_hz, 4);
+    assert!(
+        words.contains("resonance as the dashpots damp it") && words.contains(&natural),
+        "{words}"
+    );
     for f in undamped {
         let m = model(&absorber_periodic(300.0, f, &[1]));
         let a = Analysis::new(&m).unwrap();

@@ -164,7 +164,9 @@ fn an_unbounded_part_leaves_no_total() {
     let warnings = near_resonance_warnings(&p.near_resonance);
     assert_eq!(
         warnings,
-        ["Order 2 (2 Hz) lies within ±5 % of mode 1 (2 Hz): it excites that mode strongly."]
+        [
+            "Order 2 (2 Hz) lies within ±5 % of mode 1's natural frequency (2 Hz): it excites that mode strongly (the mode is undamped: its response grows without bound as the harmonic nears it)."
+        ]
     );
 }
 
@@ -178,7 +180,9 @@ fn near_resonance_in_words() {
     assert_eq!(warnings.len(), p.near_resonance.len());
     assert_eq!(
         warnings,
-        ["Order 2 (30 Hz) lies within ±5 % of mode 2 (29.42 Hz): it excites that mode strongly."]
+        [
+            "Order 2 (30 Hz) lies within ±5 % of mode 2's natural frequency (29.42 Hz): it excites that mode strongly."
+        ]
     );
 }
 

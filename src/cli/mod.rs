@@ -733,7 +733,7 @@ fn periodic(args: &PeriodicArgs) -> Result<String, Failure> {
         let near: Vec<Value> = p
             .near_resonance
             .iter()
-            .map(|n| json!({"order": n.order, "frequency_hz": n.frequency_hz, "mode": n.mode, "mode_frequency_hz": n.mode_frequency_hz, "damping_ratio": n.damping_ratio, "damped_pole": n.damped_pole}))
+            .map(|n| json!({"order": n.order, "frequency_hz": n.frequency_hz, "mode": n.mode, "mode_frequency_hz": n.mode_frequency_hz, "damping_ratio": n.damping_ratio, "damped_pole": n.damped_pole, "natural_frequency_hz": n.natural_frequency_hz}))
             .collect();
         return Ok(to_json(&json!({
             "base_hz": p.base_hz,
@@ -782,10 +782,11 @@ fn periodic(args: &PeriodicArgs) -> Result<String, Failure> {
     for n in &p.near_resonance {
         let resonance = if n.damped_pole {
             format!(
-                "mode {} as damped by the dashpots ({} Hz, ζ = {})",
+                "mode {} as damped by the dashpots ({} Hz, ζ = {}; undamped {} Hz)",
                 n.mode,
                 fmt_num(n.mode_frequency_hz),
-                fmt_num(n.damping_ratio)
+                fmt_num(n.damping_ratio),
+                fmt_num(n.natural_frequency_hz)
             )
         } else {
             format!("mode {} ({} Hz)", n.mode, fmt_num(n.mode_frequency_hz))

@@ -530,7 +530,10 @@ pub fn periodic(
         ),
         Some([]) => (
             "small",
-            vec!["No harmonic lies within ±5 % of a natural frequency.".to_owned()],
+            vec![
+                "No harmonic lies within ±5 % of a resonance: a natural frequency, or for a mode a dashpot acts on, its damped resonance."
+                    .to_owned(),
+            ],
         ),
         Some(list) => ("small designer-warnings", list.to_vec()),
     };

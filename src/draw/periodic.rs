@@ -183,13 +183,35 @@ pub fn output_period(
 pub fn near_resonance_warnings(list: &[NearResonance]) -> Vec<String> {
     list.iter()
         .map(|n| {
+            // With a dashpot on the mode its resonance is the damped pole's, which is not the
+            // natural frequency the table lists: both are named.
+            let resonance = if n.damped_pole {
+                format!(
+                    "mode {}'s resonance as the dashpots damp it ({} Hz, ζ = {}; its natural frequency is {} Hz)",
+                    n.mode,
+                    sig(n.mode_frequency_hz, 4),
+                    sig(n.damping_ratio, 2),
+                    sig(n.natural_frequency_hz, 4),
+                )
+            } else {
+                format!(
+                    "mode {}'s natural frequency ({} Hz)",
+                    n.mode,
+                    sig(n.mode_frequency_hz, 4)
+                )
+            };
+            // Undamped, the response near the resonance is bounded only by the distance to it
+            // (a harmonic 0.01 % off an undamped mode moves it by kilometres): said so.
+            let undamped = if n.damping_ratio == 0.0 {
+                " (the mode is undamped: its response grows without bound as the harmonic nears it)"
+            } else {
+                ""
+            };
             format!(
-                "Order {} ({} Hz) lies within ±{} % of mode {} ({} Hz): it excites that mode strongly.",
+                "Order {} ({} Hz) lies within ±{} % of {resonance}: it excites that mode strongly{undamped}.",
                 n.order,
                 sig(n.frequency_hz, 4),
                 sig(NEAR_RESONANCE * 100.0, 2),
-                n.mode,
-                sig(n.mode_frequency_hz, 4),
             )
         })
         .collect()

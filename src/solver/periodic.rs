@@ -43,6 +43,9 @@ pub struct NearResonance {
     pub damping_ratio: f64,
     /// Whether the resonance is a damped pole of the state-space problem (a dashpot acts on it).
     pub damped_pole: bool,
+    /// The mode's undamped natural frequency (Hz), as the frequency table lists it; equal to
+    /// `mode_frequency_hz` unless `damped_pole`.
+    pub natural_frequency_hz: f64,
 }
 
 #[derive(Clone, Debug)]
@@ -145,6 +148,7 @@ pub fn periodic_response(
                         mode_frequency_hz: fi,
                         damping_ratio: zeta,
                         damped_pole,
+                        natural_frequency_hz: modes.frequency_hz(mode),
                     },
                 );
             }
