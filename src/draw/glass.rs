@@ -69,7 +69,7 @@ pub fn spring_block(steps: &MethodSteps, s: usize) -> (Table, Table, Table) {
             ..step.g.clone()
         },
         Table::new(
-            format!("Bᵀ G B for “{}”", step.id),
+            format!("Aₛᵀ Gₛ Aₛ for “{}”", step.id),
             names.clone(),
             names,
             part,
@@ -294,7 +294,7 @@ pub fn strain_table(energy: &Energy, ids: &[String], i: usize) -> Option<Table> 
     Some(Table::new(
         "strain energy per spring",
         ids.to_vec(),
-        vec!["share (%)".to_owned(), "f if 10 % stiffer (+%)".to_owned()],
+        vec!["share (%)".to_owned(), "f if 10 % stiffer (≈ +%)".to_owned()],
         values,
         Scale::Columns,
     ))

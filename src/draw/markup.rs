@@ -296,7 +296,7 @@ pub fn method(v: &MethodInput, windows: &mut Windows) -> Vec<String> {
         Some(i) => {
             rows_of_a = s.spring_rows_of_a(i).collect();
             format!(
-                "“{}”: its rows of A over its own DOFs (its other columns are zero), its block of G, and its part Bᵀ G B, which adds to the entries of K it joins, highlighted in step 3. Its rows are highlighted in A and G below.",
+                "“{}”: its rows Aₛ of A over its own DOFs (its other columns are zero), its block Gₛ of G, and its part Aₛᵀ Gₛ Aₛ, which adds to the entries of K it joins, highlighted in step 3. Its rows are highlighted in A and G below.",
                 v.ids[i]
             )
         }
@@ -336,7 +336,7 @@ pub fn method(v: &MethodInput, windows: &mut Windows) -> Vec<String> {
     step(
         out,
         "3. Stiffness matrix K = AᵀGA",
-        "The sum of every spring's part Bᵀ G B: K is symmetric, and an entry is nonzero only where a spring joins the two DOFs.",
+        "The sum of every spring's part Aₛᵀ Gₛ Aₛ (K = AᵀGA): K is symmetric, and an entry is nonzero only where a spring joins the two DOFs.",
     );
     let entries = spring.map(|i| s.spring_entries(i)).unwrap_or_default();
     let marked = Marks {

@@ -203,7 +203,7 @@ impl LinkStep {
             m[(i, j)] = v;
         }
         Table::new(
-            format!("{}: Bᵀ G B", self.id),
+            format!("{}: Aₛᵀ Gₛ Aₛ", self.id),
             dof_names.to_vec(),
             dof_names.to_vec(),
             m,
