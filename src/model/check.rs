@@ -809,11 +809,15 @@ impl Checker<'_> {
                         ok = false;
                         continue;
                     }
-                    if harmonics[..i].iter().any(|g| g.order == h.order) {
+                    if let Some(first) = harmonics[..i].iter().position(|g| g.order == h.order) {
+                        // Both rows named: the student may have just typed either of them.
                         self.fail(
                             location,
                             &field,
-                            format!("{field}: order {} is listed twice", h.order),
+                            format!(
+                                "order {} is listed twice: harmonics[{first}] and harmonics[{i}]",
+                                h.order
+                            ),
                         );
                         ok = false;
                         continue;
