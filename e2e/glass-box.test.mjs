@@ -205,7 +205,7 @@ test("the Periodic view's x(t) is damperlab periodic's, with the near-resonance 
   }
   const warnings = await page.$$eval("#periodic-warnings li", (l) => l.map((x) => x.textContent));
   assert.equal(warnings.length, expected.near_resonance.length);
-  expected.near_resonance.forEach((n, k) => assert.ok(warnings[k].startsWith(`Order ${n.order} (`) && warnings[k].includes(`mode ${n.mode} (`), warnings[k]));
+  expected.near_resonance.forEach((n, k) => assert.ok(warnings[k].startsWith(`Order ${n.order} (`) && warnings[k].includes(`mode ${n.mode}'s `), warnings[k]));
   assert.ok(warnings[0].includes("±5 %"));
   // Both charts are drawn.
   for (const id of ["periodic-harmonics", "periodic-period"]) {
@@ -221,6 +221,15 @@ test("the Periodic view's x(t) is damperlab periodic's, with the near-resonance 
   await page.waitForTimeout(100);
   await page.locator(".panel-glass").screenshot({ path: join(SHOTS, "25-periodic-view.png") });
   await page.locator(".panel-chart").screenshot({ path: join(SHOTS, "26-chart-harmonics.png") });
+  // The tab list from the keyboard: an arrow key opens the view beside, Escape closes it.
+  await page.focus("#glass-periodic");
+  await page.keyboard.press("ArrowLeft");
+  await page.waitForFunction(() => document.querySelector("#glass-energy").getAttribute("aria-selected") === "true");
+  assert.equal(await page.evaluate(() => document.activeElement.id), "glass-energy");
+  await page.keyboard.press("ArrowRight");
+  await page.waitForFunction(() => document.querySelector("#glass-periodic").getAttribute("aria-selected") === "true");
+  await page.keyboard.press("Escape");
+  await page.waitForFunction(() => !document.querySelector('.panel-glass [role="tab"][aria-selected="true"]'));
   assert.deepEqual(errors, []);
 });
 

@@ -403,6 +403,14 @@ pub(crate) fn scaled(size: f64, legibility: Legibility) -> f64 {
     size * legibility.text_px / 12.8
 }
 
+/// At most `wanted` ticks along `span` device pixels, kept `spacing` CSS pixels apart (so
+/// that large text on a small chart does not print its tick labels over each other), and at
+/// least two.
+pub(crate) fn tick_count(span: f64, dpr: f64, spacing: f64, wanted: usize) -> usize {
+    let room = (span / dpr.max(1e-9) / spacing.max(1e-9)).floor();
+    (room.max(0.0) as usize).clamp(2.min(wanted), wanted)
+}
+
 type Cartesian<'a> = ChartContext<
     'a,
     PlotCanvas,

@@ -50,6 +50,9 @@ pub fn draw_harmonics(
     let root = area(canvas)?;
     let px = |v: f64| (v * dpr).round() as i32;
     let font = |size: f64| super::chart::font_px(super::chart::scaled(size, legibility), dpr);
+    // The label areas grow with the text (large text for the back of a lecture hall).
+    let area = |v: f64| px(super::chart::scaled(v, legibility));
+    let tick = super::chart::scaled(11.0, legibility);
     let present: Vec<usize> = (0..3)
         .filter(|&c| bars.iter().any(|b| b.force[c].amplitude > 0.0))
         .collect();
@@ -77,10 +80,11 @@ pub fn draw_harmonics(
             .margin_top(px(12.0))
             .margin_right(px(16.0))
             .margin_left(px(6.0))
-            .x_label_area_size(px(if k == last { 36.0 } else { 4.0 }))
-            .y_label_area_size(px(74.0))
+            .x_label_area_size(if k == last { area(36.0) } else { px(4.0) })
+            .y_label_area_size(area(74.0))
             .build_cartesian_2d(-0.5..top + 0.5, 0.0..largest * 1.2)
             .map_err(|e| e.to_string())?;
+        let plot_h = chart.plotting_area().dim_in_pixel().1;
         let order_label = |v: &f64| {
             let n = v.round();
             match ((v - n).abs() < 1e-6, n) {
@@ -95,7 +99,12 @@ pub fn draw_harmonics(
             .configure_mesh()
             .x_labels(if k == last { top as usize + 1 } else { 0 })
             .x_label_formatter(&order_label)
-            .y_labels(5)
+            .y_labels(super::chart::tick_count(
+                f64::from(plot_h),
+                dpr,
+                2.2 * tick,
+                5,
+            ))
             .y_label_formatter(&y_label)
             .y_desc(caption)
             .x_desc(if k == last {
@@ -166,6 +175,8 @@ pub fn draw_period(
     let root = area(canvas)?;
     let px = |v: f64| (v * dpr).round() as i32;
     let font = |size: f64| super::chart::font_px(super::chart::scaled(size, legibility), dpr);
+    let area = |v: f64| px(super::chart::scaled(v, legibility));
+    let tick = super::chart::scaled(11.0, legibility);
     let ms: Vec<f64> = period.times.iter().map(|t| t * 1e3).collect();
     let (t0, t1) = (
         ms.first().copied().unwrap_or(0.0),
@@ -176,17 +187,28 @@ pub fn draw_period(
         .margin_top(px(10.0))
         .margin_right(px(16.0))
         .margin_left(px(6.0))
-        .x_label_area_size(px(36.0))
-        .y_label_area_size(px(74.0))
+        .x_label_area_size(area(36.0))
+        .y_label_area_size(area(74.0))
         .build_cartesian_2d(t0..t1, lo - pad..hi + pad)
         .map_err(|e| e.to_string())?;
+    let (plot_w, plot_h) = chart.plotting_area().dim_in_pixel();
     let unit = period.unit;
     let y_label = |v: &f64| with_unit(*v, unit);
     chart
         .configure_mesh()
-        .x_labels(8)
+        .x_labels(super::chart::tick_count(
+            f64::from(plot_w),
+            dpr,
+            5.0 * tick,
+            8,
+        ))
         .x_label_formatter(&|v| sig(*v, 3))
-        .y_labels(6)
+        .y_labels(super::chart::tick_count(
+            f64::from(plot_h),
+            dpr,
+            2.2 * tick,
+            6,
+        ))
         .y_label_formatter(&y_label)
         .y_desc(format!("{} ({unit})", period.label))
         .x_desc("time over one period (ms)")

@@ -25,6 +25,8 @@ pub fn draw_runup(
     root.fill(&WHITE).map_err(|e| e.to_string())?;
     let px = |v: f64| (v * dpr).round() as i32;
     let font = |size: f64| super::chart::font_px(super::chart::scaled(size, legibility), dpr);
+    let area = |v: f64| px(super::chart::scaled(v, legibility));
+    let tick = super::chart::scaled(11.0, legibility);
     let all = || steady.iter().chain(envelope);
     let (f0, f1) = all().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| {
         (a.min(p.0), b.max(p.0))
@@ -37,16 +39,27 @@ pub fn draw_runup(
         .margin_top(px(10.0))
         .margin_right(px(16.0))
         .margin_left(px(6.0))
-        .x_label_area_size(px(36.0))
-        .y_label_area_size(px(74.0))
+        .x_label_area_size(area(36.0))
+        .y_label_area_size(area(74.0))
         .build_cartesian_2d(f0..f1, 0.0..top * 1.08)
         .map_err(|e| e.to_string())?;
+    let (plot_w, plot_h) = chart.plotting_area().dim_in_pixel();
     let y_label = |v: &f64| with_unit(*v, unit);
     chart
         .configure_mesh()
-        .x_labels(10)
+        .x_labels(super::chart::tick_count(
+            f64::from(plot_w),
+            dpr,
+            5.0 * tick,
+            10,
+        ))
         .x_label_formatter(&|v| sig(*v, 3))
-        .y_labels(5)
+        .y_labels(super::chart::tick_count(
+            f64::from(plot_h),
+            dpr,
+            2.2 * tick,
+            5,
+        ))
         .y_label_formatter(&y_label)
         .x_desc("speed (Hz)")
         .axis_desc_style(font(12.0))

@@ -376,6 +376,50 @@ pub fn GlassBox(props: &Props) -> Html {
                 aria-selected={on.to_string()} aria-controls="glass-body" {onclick}>{ label }</button>
         }
     });
+    // The tabs as a tab list is used from the keyboard: the arrow keys move to the previous
+    // or next view (and open it), Escape closes the open one.
+    let on_tab_key = {
+        let open = open.clone();
+        Callback::from(move |e: KeyboardEvent| {
+            let step = match e.key().as_str() {
+                "ArrowRight" | "ArrowDown" => 1,
+                "ArrowLeft" | "ArrowUp" => -1,
+                "Escape" => {
+                    if open.is_some() {
+                        e.prevent_default();
+                        e.stop_propagation();
+                        open.set(None);
+                    }
+                    return;
+                }
+                _ => return,
+            };
+            let Some(tab) = e.target_dyn_into::<Element>() else {
+                return;
+            };
+            let next = if step > 0 {
+                tab.next_element_sibling()
+                    .or_else(|| tab.parent_element().and_then(|p| p.first_element_child()))
+            } else {
+                tab.previous_element_sibling()
+                    .or_else(|| tab.parent_element().and_then(|p| p.last_element_child()))
+            };
+            if let Some(next) = next.and_then(|n| n.dyn_into::<HtmlElement>().ok()) {
+                e.prevent_default();
+                let _ = next.focus();
+                next.click();
+            }
+        })
+    };
+    let on_panel_key = {
+        let open = open.clone();
+        Callback::from(move |e: KeyboardEvent| {
+            if e.key() == "Escape" && open.is_some() {
+                e.stop_propagation();
+                open.set(None);
+            }
+        })
+    };
     let line = match view {
         None => {
             "How the numbers come about: the paper's method step by step with this model's matrices, which spring holds each mode's energy (and so moves its frequency), and the response to a periodic load. Choose a view; choose it again to close it."
@@ -394,11 +438,11 @@ pub fn GlassBox(props: &Props) -> Html {
         <section class="panel panel-glass" aria-labelledby="glass-heading">
             <div class="glass-head">
                 <h2 id="glass-heading">{ "Inside the analysis" }</h2>
-                <div class="tabs" role="tablist" aria-label="Views">{ for tabs }</div>
+                <div class="tabs" role="tablist" aria-label="Views" onkeydown={on_tab_key}>{ for tabs }</div>
             </div>
             <p class="small muted">{ line }</p>
             <div id="glass-body" role="tabpanel" aria-labelledby="glass-heading" ref={body_ref}
-                onclick={on_click} onchange={on_change} onmouseover={on_over} onfocusin={on_focus}>
+                onkeydown={on_panel_key} onclick={on_click} onchange={on_change} onmouseover={on_over} onfocusin={on_focus}>
                 { for shown.html.iter().map(|h| Html::from_html_unchecked(h.clone())) }
             </div>
         </section>
