@@ -6,7 +6,7 @@ import assert from "node:assert/strict";
 import { mkdirSync, writeFileSync } from "node:fs";
 import { join } from "node:path";
 import {
-  ROOT, serve, browser, open, tableFrequencies, cli, sig4, toClient, mouseDrag, clickAt, touchDrag, tableChanged,
+  ROOT, serve, browser, open, tableFrequencies, cli, sig4, toClient, mouseDrag, clickAt, touchDrag, touchTap, tableChanged,
   drawBlockOnBushings,
 } from "./harness.mjs";
 
@@ -295,6 +295,10 @@ test("the same drag by touch on a portrait tablet", async () => {
     const { page, errors } = await open(ctx, server.url);
     const original = await tableFrequencies(page);
     await page.locator("#model-canvas").scrollIntoViewIfNeeded();
+    // A finger drags the part it has tapped.
+    await touchTap(page, [0.0, 0.16]);
+    await page.waitForSelector("#field-body1-mass");
+    await page.locator("#model-canvas").scrollIntoViewIfNeeded();
     await touchDrag(page, [0.0, 0.16], [0.06, 0.16]);
     await tableChanged(page, original);
     const m = await model(page);
@@ -517,12 +521,31 @@ test("on a phone, dragging a part by touch moves it with the finger and the page
     const { page, errors } = await open(ctx, server.url);
     const original = await tableFrequencies(page);
     await page.locator("#model-canvas").scrollIntoViewIfNeeded();
+    // A swipe that starts on the block, which is not selected, scrolls the page and leaves
+    // the block where it was (it covers much of a phone's model view).
+    const start = await toClient(page, 0.0, 0.0);
+    const top = await page.evaluate(() => window.scrollY);
+    const cdp = await page.context().newCDPSession(page);
+    await cdp.send("Input.dispatchTouchEvent", { type: "touchStart", touchPoints: [{ x: start.x, y: start.y }] });
+    for (let k = 1; k <= 12; k++) {
+      await cdp.send("Input.dispatchTouchEvent", { type: "touchMove", touchPoints: [{ x: start.x, y: start.y - 15 * k }] });
+    }
+    await cdp.send("Input.dispatchTouchEvent", { type: "touchEnd", touchPoints: [] });
+    await cdp.detach();
+    await page.waitForFunction((t) => window.scrollY > t + 50, top);
+    assert.deepEqual((await model(page)).bodies[0].position, [0, 0], "the swipe moved the block");
+    assert.equal(await page.isDisabled("#undo"), true, "the swipe made an undo step");
+    // A tap chooses the block; then the finger drags it.
+    await page.locator("#model-canvas").scrollIntoViewIfNeeded();
+    await touchTap(page, [0.0, 0.0]);
+    await page.waitForSelector("#field-body0-mass");
+    await page.locator("#model-canvas").scrollIntoViewIfNeeded();
     const scrolled = await page.evaluate(() => window.scrollY);
     await touchDrag(page, [0.0, 0.0], [0.05, 0.0]);
     await tableChanged(page, original);
     const m = await model(page);
-    // Choosing the block by starting to drag it does not scroll its numbers into view: a
-    // scroll under the finger moved it by the scroll (0.9 m).
+    // Dragging the block does not scroll the page: a scroll under the finger moved it by the
+    // scroll (0.9 m).
     assert.equal(await page.evaluate(() => window.scrollY), scrolled, "the page scrolled during the drag");
     // With the finger, to the grid (steps of 0.02 m at a phone's zoom): it ended at (0.06, −0.9).
     assert.ok(Math.abs(m.bodies[0].position[0] - 0.05) <= 0.011 && Math.abs(m.bodies[0].position[1]) < 1e-9,

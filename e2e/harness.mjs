@@ -183,6 +183,15 @@ export async function touchDrag(page, from, to, steps = 8) {
   await cdp.detach();
 }
 
+/// A finger's tap on model point `at` (a finger drags only the part it has tapped).
+export async function touchTap(page, at) {
+  const a = await toClient(page, ...at);
+  const cdp = await page.context().newCDPSession(page);
+  await cdp.send("Input.dispatchTouchEvent", { type: "touchStart", touchPoints: [{ x: a.x, y: a.y, id: 1 }] });
+  await cdp.send("Input.dispatchTouchEvent", { type: "touchEnd", touchPoints: [] });
+  await cdp.detach();
+}
+
 /// Waits until the modes table shows something other than `before`.
 export async function tableChanged(page, before) {
   await page.waitForFunction((b) => {

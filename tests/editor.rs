@@ -1635,3 +1635,46 @@ fn an_outline_given_back_to_a_point_has_the_size_of_its_inertia() {
         "the typed inertia stays"
     );
 }
+
+#[wasm_bindgen_test(unsupported = test)]
+fn a_finger_drags_only_the_selected_part_and_a_swipe_from_another_pans() {
+    // On a phone the block covers much of the view: a swipe that starts on it must not move
+    // it (the page scrolls vertically; sideways the view pans). A tap selects it; then the
+    // finger drags it.
+    let mut r = Rig::new(AppState::initial());
+    let before = r.state.file.clone();
+    assert_eq!(r.state.selection, None);
+    let origin = r.view.origin;
+    let mut p = r.pointer(1, [-0.08, -0.05], PointerKind::Touch);
+    r.down(p);
+    p.at[0] += 60.0;
+    r.moved(p);
+    r.up(p);
+    assert_eq!(
+        r.state.file, before,
+        "a swipe from a part not selected moves nothing"
+    );
+    assert!(
+        (r.view.origin[0] - origin[0] - 60.0).abs() < 1e-9,
+        "it pans"
+    );
+    let tap = r.pointer(2, [-0.08, -0.05], PointerKind::Touch);
+    r.down(tap);
+    r.up(tap);
+    assert_eq!(r.state.selection, Some(Target::Body(0)), "a tap selects");
+    let mut p = r.pointer(3, [-0.08, -0.05], PointerKind::Touch);
+    r.down(p);
+    p.at[0] += 40.0;
+    r.moved(p);
+    r.up(p);
+    assert_ne!(r.state.file, before, "the selected part drags");
+    assert_ne!(r.state.file.bodies[0].position, before.bodies[0].position);
+    // A mouse drags any part at once, as before.
+    let mut r = Rig::new(AppState::initial());
+    let mut p = r.pointer(1, [-0.08, -0.05], PointerKind::Mouse);
+    r.down(p);
+    p.at[0] += 40.0;
+    r.moved(p);
+    r.up(p);
+    assert_ne!(r.state.file.bodies[0].position, before.bodies[0].position);
+}

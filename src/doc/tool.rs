@@ -102,7 +102,7 @@ impl Tool {
     pub fn hint(self) -> &'static str {
         match self {
             Tool::Select => {
-                "Drag a part to move it, a handle to reshape it, empty space to pan; wheel or pinch to zoom; Shift turns snapping off."
+                "Drag a part to move it (with a finger: tap it first), a handle to reshape it, empty space to pan; wheel or pinch to zoom; Shift turns snapping off."
             }
             Tool::Body => {
                 "Drag out the body's outline; its mass comes from the plate's density and thickness (or the typed mass)."

@@ -435,7 +435,12 @@ impl Interaction {
         cx: &Context,
         out: &mut Vec<Out>,
     ) -> State {
-        let editable = cx.state.tool == Tool::Select && !cx.state.present;
+        // A finger moves only the selected part: on a phone a part covers much of the view, and
+        // a swipe that starts on one scrolls the page (or here, sideways, pans) rather than
+        // moving it. A tap selects it; then it drags.
+        let unselected_touch = p.kind == PointerKind::Touch
+            && matches!(press, Press::Part(t) if Some(t) != cx.state.selection);
+        let editable = cx.state.tool == Tool::Select && !cx.state.present && !unselected_touch;
         let dragged = match press {
             Press::Handle(handle) if editable => Some(Dragged::Handle {
                 handle,

@@ -269,8 +269,9 @@ pub fn ModelView(props: &Props) -> Html {
     }
 
     // On a touch screen the canvas leaves vertical pans to the browser (`touch-action: pan-y`),
-    // so that a swipe over the view scrolls the page; a touch that grabs a part or a handle,
-    // draws with a tool, or pinches is the view's, and stops the scroll before it starts.
+    // so that a swipe over the view scrolls the page; a touch that grabs the selected part or a
+    // handle, draws with a tool, or pinches is the view's, and stops the scroll before it
+    // starts. (A tap selects a part; a swipe from a part not selected scrolls.)
     {
         let (painter, canvas_ref, latest) = (painter.clone(), canvas_ref.clone(), latest.clone());
         use_effect_with((), move |_| {
@@ -290,10 +291,12 @@ pub fn ModelView(props: &Props) -> Html {
                                     t.client_y() as f64 - r.top(),
                                 ];
                                 let tolerance = crate::draw::scene::TOUCH_TOLERANCE;
+                                // Only the selected part (or a handle of it) is the finger's
+                                // to drag; on any other part a swipe scrolls the page.
+                                let hit = crate::draw::scene::hit(&p.scene, at, tolerance);
                                 !s.present
                                     && (s.tool != Tool::Select
-                                        || crate::draw::scene::hit(&p.scene, at, tolerance)
-                                            .is_some()
+                                        || hit.is_some_and(|t| Some(t) == s.selection)
                                         || crate::draw::scene::hit_handle(&p.scene, at, tolerance)
                                             .is_some())
                             }
