@@ -129,12 +129,20 @@ test("above the live limit: the worker's modes are the command line's; a drag is
 
   // Dragging a body: the page says it analyses when the drag ends, then does.
   const before = await page.evaluate(() => window.__damperlab.workerAnalyses);
+  const canvasTop = () => page.$eval("#model-canvas", (c) => c.getBoundingClientRect().top);
+  const top = await canvasTop();
   await mouseDrag(page, [14 * 0.4, 0.0], [14 * 0.4 + 0.3, 0.2], { up: false });
   await page.waitForSelector("#analysis-deferred", { timeout: 5000 });
+  // The note does not move the view under the pointer (it once pushed it 55 px down, and the
+  // drag's point with it).
+  assert.equal(await canvasTop(), top, "the model view moved under the pointer");
+  // The results shown meanwhile are the model's before the drag: greyed.
+  assert.equal(await page.$$(".layout.stale-results").then((x) => x.length), 1);
   assert.equal(await page.evaluate(() => window.__damperlab.workerAnalyses), before, "analysed during the drag");
   await page.mouse.up();
   await page.waitForFunction((b) => window.__damperlab.workerAnalyses > b, before, { timeout: 120000 });
   assert.equal(await page.$$("#analysis-deferred").then((x) => x.length), 0);
+  await page.waitForSelector(".layout.stale-results", { state: "detached", timeout: 120000 });
   writeFileSync(file, await page.evaluate(() => window.__damperlab.model()));
   const moved = cli("modes", file, "--json").modes.map((m) => sig4(m.frequency_hz));
   assert.notDeepEqual(moved, expected, "the drag changed nothing");

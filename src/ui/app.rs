@@ -600,7 +600,7 @@ pub fn App() -> Html {
                 { for notice }
                 { for failure }
                 { status }
-                <main class="layout">
+                <main class={classes!("layout", (*analysing || deferred).then_some("stale-results"))}>
                     <section class="panel panel-model" aria-labelledby="model-heading">
                         <div class="model-head">
                             <h2 id="model-heading">{ "Model" }</h2>

@@ -37,6 +37,28 @@ pub fn dofs(model: &Model) -> usize {
     model.bodies.iter().map(|b| b.free_axes().count()).sum()
 }
 
+/// About how long the page's analysis of `model` takes (s), for the note while it runs: it
+/// grows as n³, from the page's figures on this project's 2-core machine (the 500-body chain,
+/// 1500 DOFs, in about 8 s with Rayleigh damping; with dashpots the 100-body chain, 300 DOFs,
+/// in about 3 s, and the 500-body one in 6 to 8 minutes: its 3000 damped poles).
+pub fn expected_seconds(model: &Model) -> f64 {
+    let n = dofs(model) as f64;
+    if model.dashpots.is_empty() {
+        8.0 * (n / 1500.0).powi(3)
+    } else {
+        3.0 * (n / 300.0).powi(3)
+    }
+}
+
+/// "about 40 s", "about 6 minutes".
+fn duration_words(seconds: f64) -> String {
+    if seconds < 90.0 {
+        format!("about {} s", (seconds / 5.0).round().max(1.0) * 5.0)
+    } else {
+        format!("about {} minutes", (seconds / 60.0).round())
+    }
+}
+
 /// Whether `model` is analysed in the worker rather than in the frame.
 pub fn too_large(model: &Model) -> bool {
     let limit = if model.dashpots.is_empty() {
@@ -308,19 +330,31 @@ pub fn schedule(
 }
 
 /// What the page says about a large model: that it is being analysed (`#analysing`), or that
-/// it is too large to analyse live while it is dragged (`#analysis-deferred`).
+/// it is too large to analyse live while it is dragged (`#analysis-deferred`). Both float over
+/// the page's foot (`.status-toast`): one that came and went above the panels moved the model
+/// view 55 px under a pointer in the middle of a drag, and the drag's edit with it.
 pub fn status_view(analysing: bool, deferred: bool, model: &Model) -> Html {
     let n = dofs(model);
     if analysing {
+        // A long one says how long, and where it is quicker.
+        let seconds = expected_seconds(model);
+        let long = if seconds >= 20.0 {
+            format!(
+                " It may take {} here; the command line (damperlab modes, frf) is far quicker.",
+                duration_words(seconds)
+            )
+        } else {
+            String::new()
+        };
         html! {
-            <div class="notice info" role="status" id="analysing" aria-live="polite">
-                <span>{ format!("Analysing… ({n} DOFs, in the background: the page stays usable; a newer edit restarts it.)") }</span>
+            <div class="notice info status-toast" role="status" id="analysing" aria-live="polite">
+                <span>{ format!("Analysing… ({n} DOFs, in the background: the greyed frequencies and response are the model's before; the page stays usable, and a newer edit restarts it.){long}") }</span>
             </div>
         }
     } else if deferred {
         html! {
-            <div class="notice info" role="status" id="analysis-deferred" aria-live="polite">
-                <span>{ format!("This model is too large to analyse live ({n} DOFs): it is analysed when you let go.") }</span>
+            <div class="notice info status-toast" role="status" id="analysis-deferred" aria-live="polite">
+                <span>{ format!("This model is too large to analyse live ({n} DOFs): it is analysed when you let go (the greyed results are from before the drag).") }</span>
             </div>
         }
     } else {
