@@ -934,6 +934,8 @@ fn labels_never_overprint_and_the_fit_shows_everything() {
                 })
                 .collect();
             for (k, (a, ta, _)) in labels.iter().enumerate() {
+                // A label with no free place is left out; the built-in models have room.
+                assert!(!ta.is_empty(), "{what}: a label was left out");
                 for (b, tb, _) in &labels[k + 1..] {
                     assert!(!overlap(a, b), "{what}: \"{ta}\" overprints \"{tb}\"");
                 }
@@ -1235,4 +1237,65 @@ fn a_hidden_output_stays_hidden_while_its_body_is_dragged_and_edited() {
         .unwrap();
     assert_ne!(moved.file, undone.file, "the field moved the output");
     assert_eq!(moved.view.hidden, vec![1], "after its point is typed");
+}
+
+/// A model too dense for its names (the generated 500-body chain in a phone's view): the
+/// names that find no free place are left out rather than printed over each other.
+#[wasm_bindgen_test(unsupported = test)]
+fn a_crowded_model_leaves_out_the_names_it_has_no_room_for() {
+    use damperlab::draw::scene::labels::{font_px, text_box};
+    let file = damperlab::catalog::generated_chain(500, false);
+    let model = Model::check(&file).unwrap();
+    let probes = chart_probes(&model);
+    let size = [390.0, 300.0];
+    let placeholder = ViewTransform {
+        scale: 1.0,
+        origin: [0.0, 0.0],
+    };
+    let input = SceneInput {
+        file: &file,
+        model: &model,
+        view: &placeholder,
+        motion: None,
+        selection: None,
+        probes: &probes,
+        size,
+        grid: false,
+        handles: false,
+        text_px: 12.8,
+        spring_weights: None,
+    };
+    let view = scene::fit(&input, 20.0, 0.0);
+    let s = scene::build(&SceneInput {
+        view: &view,
+        ..input
+    });
+    let names: Vec<_> = s
+        .items
+        .iter()
+        .filter(|i| i.style == Style::BodyLabel)
+        .filter_map(|i| match &i.prim {
+            Prim::Text { at, text, align } => Some((text.clone(), *at, *align)),
+            _ => None,
+        })
+        .collect();
+    assert_eq!(names.len(), 500);
+    let shown: Vec<_> = names.iter().filter(|n| !n.0.is_empty()).collect();
+    assert!(
+        !shown.is_empty() && shown.len() < 100,
+        "{} names shown",
+        shown.len()
+    );
+    let boxes: Vec<_> = shown
+        .iter()
+        .map(|(t, at, a)| text_box(*at, t, *a, font_px(Style::BodyLabel, 12.8)))
+        .collect();
+    for (k, a) in boxes.iter().enumerate() {
+        for b in &boxes[k + 1..] {
+            assert!(
+                !(a[0] < b[2] && b[0] < a[2] && a[1] < b[3] && b[1] < a[3]),
+                "{a:?} overprints {b:?}"
+            );
+        }
+    }
 }

@@ -159,7 +159,8 @@ pub fn draw(
             let label = format!("f{mode}");
             let x = amp.backend_coord(&(f, y1)).0;
             if at == 0 && x >= label_from {
-                label_from = x + text_width(label.len(), text_px) + px(4.0);
+                // Half a letter's height apart at least: "f2 f64 f125" ran into one word.
+                label_from = x + text_width(label.len(), text_px) + px(4.0_f64.max(0.6 * text_px));
                 amp.draw_series(std::iter::once(Text::new(
                     label,
                     (f, y1),

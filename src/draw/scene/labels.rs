@@ -243,10 +243,18 @@ fn place_one(
             }
         }
     }
-    let (p, a, r) = chosen.unwrap_or_else(|| {
-        let (p, a) = spot(options[0]);
-        (p, a, text_box(p, text, a, px))
-    });
+    // Nowhere free: a label printed over others reads as none of them ("b2b6b11…" along a
+    // 500-body chain), so it is left out; the part's name is in its fields and its tooltip.
+    // The selected part keeps its name.
+    let Some((p, a, r)) = chosen.or_else(|| {
+        item.selected.then(|| {
+            let (p, a) = spot(options[0]);
+            (p, a, text_box(p, text, a, px))
+        })
+    }) else {
+        text.clear();
+        return;
+    };
     *at = p;
     *align = a;
     taken.push(r);
