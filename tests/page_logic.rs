@@ -1093,11 +1093,19 @@ fn outputs_have_readable_names() {
         ["front bumper — vertical (y)", "pitch — rotation (rz)"]
     );
     let (_, block) = damperlab::catalog::load("paper-block").unwrap();
-    for p in chart_probes(&block) {
-        let name = output_name(&block, &p);
+    let names: Vec<String> = chart_probes(&block)
+        .iter()
+        .map(|p| output_name(&block, p))
+        .collect();
+    for name in &names {
         assert!(!name.contains('@') && !name.contains(':'), "{name}");
         assert!(name.starts_with("block"), "{name}");
     }
+    // A label that says its motion is not followed by the same word again.
+    assert_eq!(
+        names,
+        ["block top, vertical (y)", "block top, horizontal (x)"]
+    );
     let (_, sdof) = damperlab::catalog::load("sdof").unwrap();
     assert_eq!(
         output_name(&sdof, &chart_probes(&sdof)[0]),

@@ -143,7 +143,16 @@ pub fn draw(
         let text_width = |chars: usize, size: f64| (0.6 * size * dpr * chars as f64).round() as i32;
         let mut label_from =
             xs.start + px(10.0) + text_width(panel.y_label.chars().count(), 1.05 * text_px);
+        // A marker within 3 px of the one drawn before adds nothing to see (the 500-body chain
+        // has 1500 natural frequencies across a few hundred pixels, and their dashes took
+        // a second to draw): it is left out, its frequency is in the table.
+        let mut drawn_at: Option<i32> = None;
         for &(mode, f) in &data.markers {
+            let x = amp.backend_coord(&(f, y1)).0;
+            if drawn_at.is_some_and(|d| (x - d).abs() < px(3.0)) {
+                continue;
+            }
+            drawn_at = Some(x);
             let style = ShapeStyle {
                 color: RGBColor(120, 120, 120).to_rgba(),
                 filled: false,
@@ -157,7 +166,6 @@ pub fn draw(
             ))
             .map_err(|e| e.to_string())?;
             let label = format!("f{mode}");
-            let x = amp.backend_coord(&(f, y1)).0;
             if at == 0 && x >= label_from {
                 // Half a letter's height apart at least: "f2 f64 f125" ran into one word.
                 label_from = x + text_width(label.len(), text_px) + px(4.0_f64.max(0.6 * text_px));
@@ -261,19 +269,44 @@ pub fn draw(
             let style = TextStyle::from(caption.clone())
                 .color(&RGBColor(60, 60, 60))
                 .pos(Pos::new(HPos::Left, VPos::Top));
-            let at = (xs.start + px(6.0), ys.start + px(2.0));
+            let at_panel = at;
+            let mut at = (xs.start + px(6.0), ys.start + px(2.0));
             // On a light ground of its own, so that a marker's dashes or a curve passing under
             // it do not cross the words (large text makes the caption reach the first markers).
             if let Ok((w, h)) = root.estimate_text_size(&panel.y_label, &style) {
                 let (w, h) = (w as i32, h as i32);
-                root.draw(&Rectangle::new(
-                    [
-                        (at.0 - px(2.0), at.1),
-                        (at.0 + w + px(2.0), at.1 + h + px(1.0)),
-                    ],
-                    WHITE.mix(0.85).filled(),
-                ))
-                .map_err(|e| e.to_string())?;
+                // Its ground would hide a peak under it (a short panel's top left is where an
+                // output's first resonance reaches): then it goes to the top right, if the
+                // curves leave that corner free.
+                let covers = |x0: i32| {
+                    data.curves.iter().filter(|c| c.panel == at_panel).any(|c| {
+                        c.points.iter().any(|p| {
+                            let (x, y) = amp.backend_coord(&(p.f_hz, to_y(p.amplitude)));
+                            x >= x0 - px(2.0) && x <= x0 + w + px(2.0) && y <= at.1 + h + px(1.0)
+                        })
+                    })
+                };
+                let right = xs.end - px(6.0) - w;
+                let mut ground = true;
+                if covers(at.0) {
+                    if right > at.0 + w && !covers(right) {
+                        at.0 = right;
+                    } else {
+                        // Curves in both corners: the words without their ground, so that
+                        // the curve under them stays in sight.
+                        ground = false;
+                    }
+                }
+                if ground {
+                    root.draw(&Rectangle::new(
+                        [
+                            (at.0 - px(2.0), at.1),
+                            (at.0 + w + px(2.0), at.1 + h + px(1.0)),
+                        ],
+                        WHITE.mix(0.85).filled(),
+                    ))
+                    .map_err(|e| e.to_string())?;
+                }
             }
             root.draw(&Text::new(panel.y_label.clone(), at, style))
                 .map_err(|e| e.to_string())?;

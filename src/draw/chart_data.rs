@@ -399,7 +399,12 @@ pub fn output_name(model: &Model, probe: &Probe) -> String {
         return probe.label.clone();
     };
     let generated = crate::model::check::probe_label(&body.id, probe.at, body.centre, probe.axis);
-    if probe.label != generated {
+    // A label that already says its motion ("block top, vertical") gets only the axis:
+    // "block top, vertical — vertical (y)" said it twice.
+    let word = motion.split(' ').next().unwrap_or(motion);
+    if probe.label != generated && probe.label.to_lowercase().contains(word) {
+        format!("{} ({})", probe.label, probe.axis.name())
+    } else if probe.label != generated {
         format!("{} — {motion}", probe.label)
     } else if probe.at == body.centre {
         format!("{} — {motion}", body.id)

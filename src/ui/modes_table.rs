@@ -54,10 +54,13 @@ pub fn ModesTable(props: &Props) -> Html {
     }
 }
 
-/// Rows built per task: a large model's table (the 500-body chain has 1500 modes) fills a
-/// chunk at a time, each in its own task, so that input is answered between them; a model of
-/// up to this many modes gets its whole table at once.
+/// A model of up to this many modes gets its whole table at once.
 const CHUNK: usize = 200;
+
+/// Rows built per task in a larger model's table (the 500-body chain has 1500 modes), each
+/// chunk in its own task so that input is answered between them: a row costs up to about a
+/// millisecond there (its dominant spring), and chunks of 200 made tasks of 200 ms.
+const LARGE_CHUNK: usize = 40;
 
 #[derive(Properties, PartialEq)]
 struct RowsProps {
@@ -82,21 +85,22 @@ fn ModeRows(props: &RowsProps) -> Html {
         .as_ref()
         .map_or(0, |a| a.modes.len());
     // How many rows are built, and for which analysis: a new one starts again from one chunk.
-    let built = use_state(|| (revision, CHUNK));
-    let count = if built.0 == revision { built.1 } else { CHUNK }.min(total);
+    let chunk = if total <= CHUNK { CHUNK } else { LARGE_CHUNK };
+    let built = use_state(|| (revision, chunk));
+    let count = if built.0 == revision { built.1 } else { chunk }.min(total);
     {
         let built = built.clone();
         use_effect_with(
             (revision, count, total),
             move |&(revision, count, total)| {
                 if count < total {
-                    super::soon(move || built.set((revision, count + CHUNK)));
+                    super::soon(move || built.set((revision, count + chunk)));
                 }
             },
         );
     }
-    let chunks = (0..count).step_by(CHUNK).map(|start| {
-        let rows = start..(start + CHUNK).min(count);
+    let chunks = (0..count).step_by(chunk).map(|start| {
+        let rows = start..(start + chunk).min(count);
         let selected = props.selected.filter(|s| rows.contains(s));
         html! {
             <RowChunk key={start} results={props.results.clone()} {rows}
