@@ -400,9 +400,10 @@ pub fn output_name(model: &Model, probe: &Probe) -> String {
     };
     let generated = crate::model::check::probe_label(&body.id, probe.at, body.centre, probe.axis);
     // A label that already says its motion ("block top, vertical") gets only the axis:
-    // "block top, vertical — vertical (y)" said it twice.
+    // "block top, vertical — vertical (y)" said it twice. (ASCII case only: `to_lowercase`
+    // links Unicode's case tables, 14 KB of the page.)
     let word = motion.split(' ').next().unwrap_or(motion);
-    if probe.label != generated && probe.label.to_lowercase().contains(word) {
+    if probe.label != generated && probe.label.to_ascii_lowercase().contains(word) {
         format!("{} ({})", probe.label, probe.axis.name())
     } else if probe.label != generated {
         format!("{} — {motion}", probe.label)
