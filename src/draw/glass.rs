@@ -294,7 +294,10 @@ pub fn strain_table(energy: &Energy, ids: &[String], i: usize) -> Option<Table> 
     Some(Table::new(
         "strain energy per spring",
         ids.to_vec(),
-        vec!["share (%)".to_owned(), "f if 10 % stiffer (≈ +%)".to_owned()],
+        vec![
+            "share (%)".to_owned(),
+            "f if 10 % stiffer (≈ +%)".to_owned(),
+        ],
         values,
         Scale::Columns,
     ))
