@@ -266,6 +266,21 @@ fn hidden_outputs_stay_with_their_curves_when_a_model_gets_its_first_output() {
         .unwrap();
     assert_eq!(chart_probes(&on_y.model()).len(), 1);
     assert!(on_y.view.hidden.is_empty(), "{:?}", on_y.view.hidden);
+    assert_eq!(
+        on_y.apply(Action::Undo).unwrap().view.hidden,
+        vec![y],
+        "and its undo"
+    );
+    // Renaming the first body keeps its motions' curves, hidden ones too.
+    let renamed = hidden
+        .apply(Action::Edit {
+            target: Target::Body(0),
+            key: "id".into(),
+            text: "frame".into(),
+        })
+        .unwrap();
+    assert_eq!(renamed.file.bodies[0].id, "frame");
+    assert_eq!(renamed.view.hidden, vec![y], "after a rename");
     // Deleting the output by hand brings the motions back as they were drawn: all shown.
     let deleted = added
         .apply(Action::RequestDelete(Target::Output(0)))
@@ -1306,4 +1321,46 @@ fn a_crowded_model_leaves_out_the_names_it_has_no_room_for() {
             );
         }
     }
+}
+
+#[wasm_bindgen_test(unsupported = test)]
+fn undo_brings_back_a_deleted_hidden_output_hidden() {
+    // Hide output 0, delete it, add it again (shown: the student added it), then undo both:
+    // the model is as it began, and so is its hidden curve.
+    let s = AppState::initial();
+    let hidden = s.apply(Action::ToggleOutput(0)).unwrap();
+    assert_eq!(hidden.view.hidden, vec![0]);
+    let output = hidden.file.analysis.as_ref().unwrap().outputs[0].clone();
+    let deleted = hidden
+        .apply(Action::RequestDelete(Target::Output(0)))
+        .unwrap();
+    assert!(deleted.view.hidden.is_empty());
+    let again = deleted
+        .apply(Action::Apply(Edit::AddOutputOn {
+            body: 0,
+            at: output.at,
+            axis: output.axis,
+        }))
+        .unwrap();
+    assert!(again.view.hidden.is_empty(), "an added output is drawn");
+    let once = again.apply(Action::Undo).unwrap();
+    assert!(once.view.hidden.is_empty());
+    let twice = once.apply(Action::Undo).unwrap();
+    assert_eq!(twice.file, hidden.file);
+    assert_eq!(
+        twice.view.hidden,
+        vec![0],
+        "the deleted output comes back hidden"
+    );
+    // Toggling a curve is no step of its own: an undo of an edit that keeps the curves keeps
+    // what was toggled since.
+    let edited = s
+        .apply(Action::Edit {
+            target: Target::Body(0),
+            key: "mass".into(),
+            text: "12".into(),
+        })
+        .unwrap();
+    let toggled = edited.apply(Action::ToggleOutput(1)).unwrap();
+    assert_eq!(toggled.apply(Action::Undo).unwrap().view.hidden, vec![1]);
 }

@@ -126,9 +126,6 @@ pub struct View {
     pub log_scale: bool,
     /// Outputs hidden from the chart, by index in [`chart_probes`].
     pub hidden: Vec<usize>,
-    /// Hidden curves that an edit took off the chart (the default outputs when the model got
-    /// its first own output, a deleted output), so that undoing the edit hides them again.
-    pub hidden_gone: Vec<ProbeId>,
     /// The sweep player is running the excitation frequency through the range.
     pub sweeping: bool,
 }
@@ -150,11 +147,14 @@ impl View {
     }
 }
 
-/// The document at one point of its history.
+/// The document at one point of its history, with the chart's hidden outputs then: an undo
+/// that brings back curves an edit took away (the first body's motions when the model got its
+/// first output, a deleted output) brings back which of them were hidden.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Snapshot {
     pub file: Rc<ModelFile>,
     pub source: Source,
+    pub hidden: Vec<usize>,
 }
 
 /// Undo and redo stacks of documents.
@@ -374,6 +374,7 @@ impl AppState {
         Snapshot {
             file: self.file.clone(),
             source: self.source.clone(),
+            hidden: self.view.hidden.clone(),
         }
     }
 
@@ -557,7 +558,7 @@ impl AppState {
                         if file == *self.file {
                             return None;
                         }
-                        let mut replaced = self.replaced(file, model, false);
+                        let mut replaced = self.replaced(file, model);
                         replaced.status = None;
                         return Some(replaced);
                     }
@@ -576,7 +577,7 @@ impl AppState {
                     next.gesture = None;
                 } else {
                     let model = Model::check(&base.file).ok()?;
-                    next = self.replaced((*base.file).clone(), model, true);
+                    next = self.replaced((*base.file).clone(), model);
                     next.file = base.file.clone();
                     next.gesture = None;
                 }
@@ -802,12 +803,10 @@ impl AppState {
 
     /// The state with a new document, `model` being its checked form; view settings that
     /// depend on the model are brought back into range, and hidden outputs follow their
-    /// outputs when the list changes (`restoring`: the change is a step of undo or redo,
-    /// which hides again the curves its edit took away while hidden).
-    fn replaced(&self, file: ModelFile, model: Model, restoring: bool) -> AppState {
+    /// outputs when the list changes.
+    fn replaced(&self, file: ModelFile, model: Model) -> AppState {
         let mut next = self.clone();
-        (next.view.hidden, next.view.hidden_gone) =
-            remap_hidden(&self.model, &model, &self.view, restoring);
+        next.view.hidden = remap_hidden(&self.model, &model, &self.view.hidden);
         next.file = Rc::new(file);
         next.revision += 1;
         next.edit_error = None;
@@ -833,7 +832,13 @@ impl AppState {
     fn restored(self, snapshot: Snapshot) -> Option<AppState> {
         let model = Model::check(&snapshot.file).ok()?;
         let other_model = snapshot.source != self.source;
-        let mut next = self.replaced((*snapshot.file).clone(), model, true);
+        // Other curves than now: the step's own hidden ones (the same curves keep today's).
+        let curves_back = !same_curves(&self.model, &model);
+        let n = chart_probes(&model).len();
+        let mut next = self.replaced((*snapshot.file).clone(), model);
+        if curves_back {
+            next.view.hidden = snapshot.hidden.into_iter().filter(|&h| h < n).collect();
+        }
         next.file = snapshot.file;
         if other_model {
             next.view = default_view(&next.model);
@@ -876,7 +881,7 @@ impl AppState {
         }
         match Model::check(&file) {
             Ok(model) => {
-                let mut next = self.replaced(file, model, false);
+                let mut next = self.replaced(file, model);
                 next.status = None;
                 if let Edit::AddOutput { .. } | Edit::AddOutputOn { .. } = edit {
                     // An output the student adds is drawn, even where a hidden curve was.
@@ -957,64 +962,39 @@ fn probe_identity(model: &Model, p: &Probe) -> ProbeId {
     (id, p.at.map(f64::to_bits), p.axis)
 }
 
-/// Hidden chart outputs after the model changes from `old` to `new`, and the hidden curves
-/// the change took off the chart: each hidden curve keeps being hidden wherever it is in the
-/// new list (by its body, point and axis when outputs come or go; by its place in the list
-/// when the list is the same and one of its outputs or bodies was edited). A curve hidden before an edit took it away comes back hidden when the edit is
-/// undone (`restoring`), and shown when another edit brings it back.
-fn remap_hidden(
-    old: &Model,
-    new: &Model,
-    view: &View,
-    restoring: bool,
-) -> (Vec<usize>, Vec<ProbeId>) {
-    if view.hidden.is_empty() && view.hidden_gone.is_empty() {
-        return (Vec::new(), Vec::new());
-    }
-    // The same list (an output or a body moved, renamed, turned): the same curves.
-    let old_probes = chart_probes(old);
-    let new_probes = chart_probes(new);
-    let curve = |m: &Model, p: &Probe| (m.bodies.get(p.body).map(|b| b.id.clone()), p.axis);
-    let same_list = old.outputs.len() == new.outputs.len()
-        && old_probes.len() == new_probes.len()
+/// Whether `old` and `new` chart the same curves in the same order: the same outputs (one of
+/// them, or a body, moved, renamed or turned), or, for a model without its own, the motions of
+/// a first body that is still the first.
+fn same_curves(old: &Model, new: &Model) -> bool {
+    let (a, b) = (chart_probes(old), chart_probes(new));
+    old.outputs.len() == new.outputs.len()
+        && a.len() == b.len()
         && (!old.outputs.is_empty()
-            || old_probes
-                .iter()
-                .zip(&new_probes)
-                .all(|(p, q)| curve(old, p) == curve(new, q)));
-    if same_list {
-        return (view.hidden.clone(), view.hidden_gone.clone());
+            || (old.bodies.len() == new.bodies.len()
+                && a.iter().zip(&b).all(|(p, q)| p.axis == q.axis)))
+}
+
+/// Hidden chart outputs after the model changes from `old` to `new`: each hidden curve keeps
+/// being hidden wherever it is in the new list (by its place when the curves are the same, by
+/// its body, point and axis when outputs come or go).
+fn remap_hidden(old: &Model, new: &Model, hidden: &[usize]) -> Vec<usize> {
+    if hidden.is_empty() || same_curves(old, new) {
+        return hidden.to_vec();
     }
-    let new_ids: Vec<ProbeId> = new_probes.iter().map(|p| probe_identity(new, p)).collect();
-    let mut hidden_ids: Vec<ProbeId> = view
-        .hidden
+    let old_probes = chart_probes(old);
+    let new_ids: Vec<ProbeId> = chart_probes(new)
+        .iter()
+        .map(|p| probe_identity(new, p))
+        .collect();
+    let hidden_ids: Vec<ProbeId> = hidden
         .iter()
         .filter_map(|&h| old_probes.get(h))
         .map(|p| probe_identity(old, p))
         .collect();
-    if restoring {
-        hidden_ids.extend(view.hidden_gone.iter().cloned());
-    }
-    let hidden = (0..new_ids.len())
+    (0..new_ids.len())
         .filter(|&k| hidden_ids.contains(&new_ids[k]))
-        .collect();
-    let mut gone: Vec<ProbeId> = Vec::new();
-    for id in hidden_ids
-        .into_iter()
-        .chain(view.hidden_gone.iter().cloned())
-    {
-        if !new_ids.contains(&id) && !gone.contains(&id) {
-            gone.push(id);
-        }
-    }
-    // The most recent ones: a student hides a handful of curves, not hundreds.
-    let extra = gone.len().saturating_sub(HIDDEN_GONE_LIMIT);
-    gone.drain(..extra);
-    (hidden, gone)
+        .collect()
 }
-
-/// Hidden curves kept for undo after an edit took them off the chart.
-const HIDDEN_GONE_LIMIT: usize = 32;
 
 /// The message to show next to field `key` of `target`: the issue about that field if the
 /// checker found one, else the first issue with its location.
@@ -1086,7 +1066,6 @@ fn default_view(model: &Model) -> View {
         quantity: Quantity::Displacement,
         log_scale: true,
         hidden: Vec::new(),
-        hidden_gone: Vec::new(),
         sweeping: false,
     }
 }
