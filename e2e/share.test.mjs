@@ -172,9 +172,17 @@ test("a corrupted or too-new link says what is wrong, and the model the page had
     await p2.locator("#field-body1-mass").press("Enter");
     await p2.waitForTimeout(700);
     assert.match(await p2.evaluate(() => localStorage.getItem("damperlab.autosave")), /"mass":13/);
-    // The edited model is no longer the link's: the address drops it, and the same link
-    // pasted again opens its model again (the address would not change, and nothing did).
-    assert.equal(await p2.evaluate(() => location.hash), "");
+    // The edited model is no longer the link's: the address carries the edited one (a shared
+    // model over the student's own is not autosaved; a reload opens it as edited), and the
+    // first link pasted again opens its model again (the address would not change, and
+    // nothing did).
+    const edited = await p2.evaluate(() => location.hash);
+    assert.match(edited, /^#m1\./);
+    assert.notEqual(edited, new URL(good).hash);
+    await p2.reload();
+    await p2.waitForFunction(() => JSON.parse(window.__damperlab.model()).bodies[1].mass === 0.8);
+    await p2.waitForSelector("#notice-back-to-own");
+    assert.match(await p2.evaluate(() => localStorage.getItem("damperlab.autosave")), /"mass":13/);
     await p2.evaluate((g) => { location.hash = new URL(g).hash; }, good);
     await p2.waitForFunction(() => JSON.parse(window.__damperlab.model()).bodies[1].mass !== 0.8);
     assert.equal((await model(p2)).bodies[0].mass, 11);

@@ -502,13 +502,13 @@ pub fn App() -> Html {
     // is taken off, so that the same link pasted again opens its model again.
     let linked = use_mut_ref(|| share::linked_file(&share::fragment()));
     {
-        let (linked, file) = (linked.clone(), state.file.clone());
+        let (linked, latest) = (linked.clone(), latest.clone());
         let settled = state.gesture.is_none() && !state.embed;
         use_effect_with((revision, settled), move |_| {
-            let edited = linked.borrow().as_ref().is_some_and(|f| *f != *file);
+            let s = latest.borrow();
+            let edited = linked.borrow().as_ref().is_some_and(|f| *f != *s.file);
             if settled && edited {
-                *linked.borrow_mut() = None;
-                share::forget_fragment();
+                *linked.borrow_mut() = share::follow_edit(&s);
             }
         });
     }

@@ -70,12 +70,20 @@ pub fn linked_file(fragment: &str) -> Option<ModelFile> {
     Some(share::decode(fragment).ok()?.model?.file)
 }
 
-/// Takes the fragment off the address (without a reload or a `hashchange`): the page no longer
-/// shows the link's model, and the same link pasted again then opens it again.
-pub fn forget_fragment() {
-    if let Some(history) = web_sys::window().and_then(|w| w.history().ok()) {
-        let _ = history.replace_state_with_url(&JsValue::NULL, "", Some(&page_address()));
-    }
+/// The address once the page shows another model than its link's (without a reload or a
+/// `hashchange`, so that the same link pasted again opens its model again). A shared model
+/// opened over the student's own is not autosaved: its edited form becomes the address's link
+/// (a reload opens it as edited, over their own still kept), when such a link can be opened;
+/// any other model is autosaved as the student's, and the address lets the link go. Returns
+/// the file the address now carries.
+pub fn follow_edit(state: &AppState) -> Option<ModelFile> {
+    let history = web_sys::window().and_then(|w| w.history().ok())?;
+    let edited = (state.source == Source::Link)
+        .then(|| share::link(&state.file, &link_view(&state.view)))
+        .filter(|f| f.len() <= share::MAX_FRAGMENT_BYTES);
+    let address = format!("{}{}", page_address(), edited.as_deref().unwrap_or(""));
+    let _ = history.replace_state_with_url(&JsValue::NULL, "", Some(&address));
+    edited.map(|_| (*state.file).clone())
 }
 
 /// The address's fragment, without its `#`.
