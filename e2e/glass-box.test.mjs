@@ -226,6 +226,11 @@ test("the Periodic view's x(t) is damperlab periodic's, with the near-resonance 
   await page.keyboard.press("ArrowLeft");
   await page.waitForFunction(() => document.querySelector("#glass-energy").getAttribute("aria-selected") === "true");
   assert.equal(await page.evaluate(() => document.activeElement.id), "glass-energy");
+  // From a tab beside the open one, the arrow opens the view it lands on (it does not shut it).
+  await page.focus("#glass-method");
+  await page.keyboard.press("ArrowRight");
+  await page.waitForTimeout(150);
+  assert.equal(await page.getAttribute("#glass-energy", "aria-selected"), "true");
   await page.keyboard.press("ArrowRight");
   await page.waitForFunction(() => document.querySelector("#glass-periodic").getAttribute("aria-selected") === "true");
   await page.keyboard.press("Escape");

@@ -404,10 +404,19 @@ pub fn GlassBox(props: &Props) -> Html {
                 tab.previous_element_sibling()
                     .or_else(|| tab.parent_element().and_then(|p| p.last_element_child()))
             };
-            if let Some(next) = next.and_then(|n| n.dyn_into::<HtmlElement>().ok()) {
+            // Open the view beside (a click would toggle it: shut when it is the open one).
+            let view = |id: &str| match id {
+                "glass-method" => Some(View::Method),
+                "glass-energy" => Some(View::Energy),
+                "glass-periodic" => Some(View::Periodic),
+                _ => None,
+            };
+            if let Some(next) = next.and_then(|n| n.dyn_into::<HtmlElement>().ok())
+                && let Some(v) = view(&next.id())
+            {
                 e.prevent_default();
                 let _ = next.focus();
-                next.click();
+                open.set(Some(v));
             }
         })
     };
