@@ -1634,6 +1634,24 @@ fn an_outline_given_back_to_a_point_has_the_size_of_its_inertia() {
         Some(j),
         "the typed inertia stays"
     );
+    // A body that cannot turn needs no inertia: a point without one gets the plain size.
+    let guided = apply(
+        &s,
+        Action::OpenText {
+            name: "slider.json".into(),
+            text: r#"{"format": "damperlab-model", "version": 1,
+                "bodies": [{"id": "m", "mass": 2.0, "position": [0, 0], "guide": ["y"]}],
+                "springs": [{"id": "k", "kind": "coil", "from": "ground", "to": "m",
+                    "from_at": [0, -0.2], "to_at": [0, 0], "k": 100}]}"#
+                .into(),
+        },
+    );
+    assert_eq!(guided.file.bodies[0].inertia, None);
+    assert_eq!(guided.file.bodies[0].shape, None);
+    let square = field(&guided, "shape", "rect");
+    assert_eq!(square.file.bodies[0].shape, Some(Shape::Rect([0.1, 0.1])));
+    let disc = field(&guided, "shape", "circle");
+    assert_eq!(disc.file.bodies[0].shape, Some(Shape::Circle(0.05)));
 }
 
 #[wasm_bindgen_test(unsupported = test)]
@@ -1669,6 +1687,23 @@ fn a_finger_drags_only_the_selected_part_and_a_swipe_from_another_pans() {
     r.up(p);
     assert_ne!(r.state.file, before, "the selected part drags");
     assert_ne!(r.state.file.bodies[0].position, before.bodies[0].position);
+    // Also from where its load sits on it (the load would win a press of its own).
+    let moved = r.state.file.bodies[0].position;
+    let load_at = r.state.file.loads[0].at.unwrap();
+    let mut p = r.pointer(5, load_at, PointerKind::Touch);
+    assert_eq!(
+        scene::hit(&r.scene, p.at, PointerKind::Touch.tolerance()),
+        Some(Target::Load(0))
+    );
+    r.down(p);
+    p.at[1] += 40.0;
+    r.moved(p);
+    r.up(p);
+    assert_eq!(r.state.selection, Some(Target::Body(0)));
+    assert_ne!(
+        r.state.file.bodies[0].position, moved,
+        "the block dragged from its load"
+    );
     // A mouse drags any part at once, as before.
     let mut r = Rig::new(AppState::initial());
     let mut p = r.pointer(1, [-0.08, -0.05], PointerKind::Mouse);

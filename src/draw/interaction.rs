@@ -303,9 +303,17 @@ impl Interaction {
                 let handle = (tool == Tool::Select && !cx.state.present)
                     .then(|| scene::hit_handle(cx.scene, p.at, tolerance.max(8.0)))
                     .flatten();
-                let press = match handle {
-                    Some(h) => Press::Handle(h),
-                    None => match scene::hit(cx.scene, p.at, tolerance) {
+                // A finger drags only the selected part, so that part wins under it, also
+                // where a load or a spring lies over it.
+                let selected = cx.state.selection.filter(|&t| {
+                    p.kind == PointerKind::Touch
+                        && t.is_element()
+                        && scene::hits_target(cx.scene, p.at, tolerance, t)
+                });
+                let press = match (handle, selected) {
+                    (Some(h), _) => Press::Handle(h),
+                    (None, Some(t)) => Press::Part(t),
+                    (None, None) => match scene::hit(cx.scene, p.at, tolerance) {
                         Some(t) => Press::Part(t),
                         None => Press::Empty,
                     },

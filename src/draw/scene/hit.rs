@@ -108,6 +108,15 @@ pub fn hit(scene: &Scene, p: [f64; 2], tolerance: f64) -> Option<Target> {
     best.map(|(_, _, t)| t)
 }
 
+/// Whether part `target` is drawn within `tolerance` px of screen point `p`, whatever lies over
+/// it (a finger on the selected block drags the block, also where a load sits on it).
+pub fn hits_target(scene: &Scene, p: [f64; 2], tolerance: f64, target: Target) -> bool {
+    scene.items.iter().any(|item| {
+        item.target == Some(target)
+            && distance(p, item, scene.text_px) - 0.5 * item.extra_width() <= tolerance
+    })
+}
+
 /// The handle under screen point `p` within `tolerance` px (the nearest; later drawn wins ties).
 pub fn hit_handle(scene: &Scene, p: [f64; 2], tolerance: f64) -> Option<Handle> {
     let mut best: Option<(f64, Handle)> = None;

@@ -151,7 +151,7 @@ mod symbols;
 pub use fit::{extent, fit};
 
 pub use handles::{HANDLE_PX, TURN_ARM_PX, handles};
-pub use hit::{HIT_TOLERANCE, TOUCH_TOLERANCE, hit, hit_handle};
+pub use hit::{HIT_TOLERANCE, TOUCH_TOLERANCE, hit, hit_handle, hits_target};
 use symbols::*;
 
 impl SceneInput<'_> {

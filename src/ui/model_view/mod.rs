@@ -293,10 +293,15 @@ pub fn ModelView(props: &Props) -> Html {
                                 let tolerance = crate::draw::scene::TOUCH_TOLERANCE;
                                 // Only the selected part (or a handle of it) is the finger's
                                 // to drag; on any other part a swipe scrolls the page.
-                                let hit = crate::draw::scene::hit(&p.scene, at, tolerance);
+                                let on_selected = s.selection.is_some_and(|t| {
+                                    t.is_element()
+                                        && crate::draw::scene::hits_target(
+                                            &p.scene, at, tolerance, t,
+                                        )
+                                });
                                 !s.present
                                     && (s.tool != Tool::Select
-                                        || hit.is_some_and(|t| Some(t) == s.selection)
+                                        || on_selected
                                         || crate::draw::scene::hit_handle(&p.scene, at, tolerance)
                                             .is_some())
                             }
