@@ -1280,7 +1280,7 @@ fn a_crowded_model_leaves_out_the_names_it_has_no_room_for() {
         model: &model,
         view: &placeholder,
         motion: None,
-        selection: None,
+        selection: Some(Target::Body(250)),
         probes: &probes,
         size,
         grid: false,

@@ -177,14 +177,22 @@ pub fn place(scene: &mut Scene, text_px: f64, size: [f64; 2]) {
         .filter(|item| matches!(item.style, Style::Spring | Style::Bushing | Style::Dashpot))
         .filter_map(|item| Stroke::new(&item.prim))
         .collect();
-    for style in [
-        Style::BodyLabel,
-        Style::LoadLabel,
-        Style::OutputLabel,
-        Style::ShareLabel,
-    ] {
-        for item in scene.items.iter_mut().filter(|it| it.style == style) {
-            place_one(item, text_px, size, &mut taken, &strokes);
+    // The selected part's label first: it is never left out, and so never printed over the
+    // others either.
+    for selected in [true, false] {
+        for style in [
+            Style::BodyLabel,
+            Style::LoadLabel,
+            Style::OutputLabel,
+            Style::ShareLabel,
+        ] {
+            for item in scene
+                .items
+                .iter_mut()
+                .filter(|it| it.style == style && it.selected == selected)
+            {
+                place_one(item, text_px, size, &mut taken, &strokes);
+            }
         }
     }
 }
@@ -243,11 +251,13 @@ fn place_one(
             }
         }
     }
-    // Nowhere free: a label printed over others reads as none of them ("b2b6b11…" along a
-    // 500-body chain), so it is left out; the part's name is in its fields and its tooltip.
-    // The selected part keeps its name.
+    // Nowhere free: a body's name or a spring's share printed over others reads as none of
+    // them ("b2b6b11…" along a 500-body chain), so it is left out (the part's name is in its
+    // fields). The selected part keeps its name, and a load or an output its label, which
+    // names its curve on the chart.
+    let keep = item.selected || matches!(style, Style::LoadLabel | Style::OutputLabel);
     let Some((p, a, r)) = chosen.or_else(|| {
-        item.selected.then(|| {
+        keep.then(|| {
             let (p, a) = spot(options[0]);
             (p, a, text_box(p, text, a, px))
         })
