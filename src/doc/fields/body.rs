@@ -37,15 +37,18 @@ fn shape_kind(b: &BodyFile) -> String {
 
 fn set_shape_kind(b: &mut BodyFile, kind: &str, _: &Ctx) -> Result<(), String> {
     // A point given an outline again: the outline of its typed inertia (a square of side
-    // √(6J/m), a disc of radius √(2J/m)), not a fixed size the student then has to find.
-    let of_inertia = |k: f64| {
-        let side = b.inertia.map(|j| (k * j / b.mass).sqrt());
-        side.filter(|s| s.is_finite() && *s > 0.0).unwrap_or(0.1)
+    // √(6J/m), a disc of radius √(2J/m)), not a fixed size the student then has to find;
+    // kept between 5 mm and 5 m (a 1 g sensor typed with 10 kg·m² would be a 245 m square),
+    // and without an inertia (a body guided not to turn) the 0.1 m square or 0.05 m disc.
+    let of_inertia = |k: f64, plain: f64| {
+        let size = b.inertia.map(|j| (k * j / b.mass).sqrt());
+        size.filter(|s| s.is_finite() && *s > 0.0)
+            .map_or(plain, |s| s.clamp(0.005, 5.0))
     };
     let (side, radius) = match b.shape {
         Some(Shape::Rect([w, h])) => (w.max(h), 0.5 * w.max(h)),
         Some(Shape::Circle(r)) => (2.0 * r, r),
-        None => (of_inertia(6.0), of_inertia(2.0)),
+        None => (of_inertia(6.0, 0.1), of_inertia(2.0, 0.05)),
     };
     b.shape = match kind {
         "rect" => Some(match b.shape {
