@@ -334,7 +334,7 @@ fn periodic_loads() {
     );
     rejects(
         &with(r#"[{"order": 1, "fy": 1}, {"order": 1, "fy": 2}]"#),
-        "order 1 is listed twice: harmonics[0] and harmonics[1]",
+        "order 1 is listed twice: in terms 1 and 2 of the harmonics",
     );
     rejects(
         &with(r#"[{"order": -1, "fy": 1}]"#),

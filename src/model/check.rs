@@ -814,9 +814,12 @@ impl Checker<'_> {
                         self.fail(
                             location,
                             &field,
+                            // Counted from 1, as the page's fields name the terms.
                             format!(
-                                "order {} is listed twice: harmonics[{first}] and harmonics[{i}]",
-                                h.order
+                                "order {} is listed twice: in terms {} and {} of the harmonics",
+                                h.order,
+                                first + 1,
+                                i + 1
                             ),
                         );
                         ok = false;
