@@ -105,7 +105,7 @@ pub fn best_mode(
     direction_deg: f64,
 ) -> Option<usize> {
     let modes = &analysis.modes;
-    let (s, c) = direction_deg.to_radians().sin_cos();
+    let (s, c) = crate::model::sin_cos(direction_deg.to_radians());
     let map = analysis.assembly.dofs.point_map(&model.bodies, j, at);
     let sweep = model.sweep;
     (0..modes.len())
@@ -441,7 +441,7 @@ pub fn effects(
 /// host body along the global axis nearest the damper's direction, else the first on the host,
 /// else the first.
 pub fn default_output(probes: &[Probe], host: Option<usize>, direction_deg: f64) -> usize {
-    let (s, c) = direction_deg.to_radians().sin_cos();
+    let (s, c) = crate::model::sin_cos(direction_deg.to_radians());
     let axis = if c.abs() >= s.abs() { Axis::X } else { Axis::Y };
     let on_host = |p: &&Probe| Some(p.body) == host;
     probes

@@ -531,7 +531,7 @@ pub fn periodic(
         Some([]) => (
             "small",
             vec![
-                "No harmonic lies within ±5 % of a resonance: a natural frequency, or for a mode a dashpot acts on, its damped resonance."
+                "No harmonic lies within ±5 % of a natural frequency (or, where a dashpot acts on the mode, of its damped resonance)."
                     .to_owned(),
             ],
         ),

@@ -70,7 +70,8 @@ struct RowsProps {
     dispatch: UseReducerDispatcher<AppState>,
 }
 
-/// The table itself: one row per mode, in chunks of [`CHUNK`] rows, each its own component,
+/// The table itself: one row per mode, in chunks (all at once up to [`CHUNK`] modes, else of
+/// [`LARGE_CHUNK`] rows), each its own component,
 /// so that a new selection rebuilds only the rows it changes. Compared by the results'
 /// revision and the selected mode, so that a drag (a new document on every pointer move,
 /// results one frame later) rebuilds its rows once per analysis rather than on every change

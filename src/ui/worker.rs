@@ -348,7 +348,7 @@ pub fn status_view(analysing: bool, deferred: bool, model: &Model) -> Html {
         };
         html! {
             <div class="notice info status-toast" role="status" id="analysing" aria-live="polite">
-                <span>{ format!("Analysing… ({n} DOFs, in the background: the greyed frequencies and response are the model's before; the page stays usable, and a newer edit restarts it.){long}") }</span>
+                <span>{ format!("Analysing… ({n} DOFs, in the background: the greyed frequencies and response are from the model before this edit; the page stays usable, and a newer edit restarts it.){long}") }</span>
             </div>
         }
     } else if deferred {
