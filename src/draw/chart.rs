@@ -141,8 +141,56 @@ pub fn draw(
         // About 0.6 of the font size per character, and a gap; the first panel's labels
         // start after its caption, which shares their line.
         let text_width = |chars: usize, size: f64| (0.6 * size * dpr * chars as f64).round() as i32;
-        let mut label_from =
-            xs.start + px(10.0) + text_width(panel.y_label.chars().count(), 1.05 * text_px);
+        // The panel's caption goes in its top left, on a light ground of its own; where that
+        // ground would hide a peak (a short panel's top left is where an output's first
+        // resonance reaches) it goes to the top right if the curves leave that corner free,
+        // else it is drawn without its ground so that the curve stays in sight. Chosen here,
+        // so that the markers' labels, which share its line, keep off it.
+        use plotters::style::text_anchor::{HPos, Pos, VPos};
+        let caption_style = TextStyle::from(caption.clone())
+            .color(&RGBColor(60, 60, 60))
+            .pos(Pos::new(HPos::Left, VPos::Top));
+        let caption_size = root
+            .estimate_text_size(&panel.y_label, &caption_style)
+            .ok()
+            .map(|(w, h)| (w as i32, h as i32));
+        let mut caption_at = (xs.start + px(6.0), ys.start + px(2.0));
+        let mut ground = true;
+        if let Some((w, h)) = caption_size {
+            let covers = |x0: i32| {
+                data.curves.iter().filter(|c| c.panel == at).any(|c| {
+                    c.points.iter().any(|p| {
+                        let (x, y) = amp.backend_coord(&(p.f_hz, to_y(p.amplitude)));
+                        x >= x0 - px(2.0)
+                            && x <= x0 + w + px(2.0)
+                            && y <= caption_at.1 + h + px(1.0)
+                    })
+                })
+            };
+            let right = xs.end - px(6.0) - w;
+            if covers(caption_at.0) {
+                if right > caption_at.0 + w && !covers(right) {
+                    caption_at.0 = right;
+                } else {
+                    ground = false;
+                }
+            }
+        }
+        let caption_w = caption_size.map_or_else(
+            || text_width(panel.y_label.chars().count(), 1.05 * text_px),
+            |(w, _)| w,
+        );
+        let left_caption = caption_at.0 < xs.start + px(10.0);
+        let mut label_from = if left_caption {
+            caption_at.0 + caption_w + px(4.0)
+        } else {
+            xs.start
+        };
+        let label_until = if left_caption {
+            i32::MAX
+        } else {
+            caption_at.0 - px(4.0)
+        };
         // A marker within 3 px of the one drawn before adds nothing to see (the 500-body chain
         // has 1500 natural frequencies across a few hundred pixels, and their dashes took
         // a second to draw): it is left out, its frequency is in the table.
@@ -166,7 +214,7 @@ pub fn draw(
             ))
             .map_err(|e| e.to_string())?;
             let label = format!("f{mode}");
-            if at == 0 && x >= label_from {
+            if at == 0 && x >= label_from && x + text_width(label.len(), text_px) <= label_until {
                 // Half a letter's height apart at least: "f2 f64 f125" ran into one word.
                 label_from = x + text_width(label.len(), text_px) + px(4.0_f64.max(0.6 * text_px));
                 amp.draw_series(std::iter::once(Text::new(
@@ -262,55 +310,19 @@ pub fn draw(
             cursor,
         ))
         .map_err(|e| e.to_string())?;
-        // The panel's caption across its top left, inside the plot (a rotated caption would
-        // not fit a short panel, and large text reads better level).
-        {
-            use plotters::style::text_anchor::{HPos, Pos, VPos};
-            let style = TextStyle::from(caption.clone())
-                .color(&RGBColor(60, 60, 60))
-                .pos(Pos::new(HPos::Left, VPos::Top));
-            let at_panel = at;
-            let mut at = (xs.start + px(6.0), ys.start + px(2.0));
-            // On a light ground of its own, so that a marker's dashes or a curve passing under
-            // it do not cross the words (large text makes the caption reach the first markers).
-            if let Ok((w, h)) = root.estimate_text_size(&panel.y_label, &style) {
-                let (w, h) = (w as i32, h as i32);
-                // Its ground would hide a peak under it (a short panel's top left is where an
-                // output's first resonance reaches): then it goes to the top right, if the
-                // curves leave that corner free.
-                let covers = |x0: i32| {
-                    data.curves.iter().filter(|c| c.panel == at_panel).any(|c| {
-                        c.points.iter().any(|p| {
-                            let (x, y) = amp.backend_coord(&(p.f_hz, to_y(p.amplitude)));
-                            x >= x0 - px(2.0) && x <= x0 + w + px(2.0) && y <= at.1 + h + px(1.0)
-                        })
-                    })
-                };
-                let right = xs.end - px(6.0) - w;
-                let mut ground = true;
-                if covers(at.0) {
-                    if right > at.0 + w && !covers(right) {
-                        at.0 = right;
-                    } else {
-                        // Curves in both corners: the words without their ground, so that
-                        // the curve under them stays in sight.
-                        ground = false;
-                    }
-                }
-                if ground {
-                    root.draw(&Rectangle::new(
-                        [
-                            (at.0 - px(2.0), at.1),
-                            (at.0 + w + px(2.0), at.1 + h + px(1.0)),
-                        ],
-                        WHITE.mix(0.85).filled(),
-                    ))
-                    .map_err(|e| e.to_string())?;
-                }
-            }
-            root.draw(&Text::new(panel.y_label.clone(), at, style))
-                .map_err(|e| e.to_string())?;
+        // The panel's caption (placed above, before the markers' labels).
+        if let (Some((w, h)), true) = (caption_size, ground) {
+            root.draw(&Rectangle::new(
+                [
+                    (caption_at.0 - px(2.0), caption_at.1),
+                    (caption_at.0 + w + px(2.0), caption_at.1 + h + px(1.0)),
+                ],
+                WHITE.mix(0.85).filled(),
+            ))
+            .map_err(|e| e.to_string())?;
         }
+        root.draw(&Text::new(panel.y_label.clone(), caption_at, caption_style))
+            .map_err(|e| e.to_string())?;
         if x_px.is_none() {
             x_px = Some(amp.plotting_area().get_pixel_range().0);
         }
