@@ -157,24 +157,20 @@ pub fn draw(
         let mut caption_at = (xs.start + px(6.0), ys.start + px(2.0));
         let mut ground = true;
         if let Some((w, h)) = caption_size {
-            let covers = |x0: i32| {
-                data.curves.iter().filter(|c| c.panel == at).any(|c| {
-                    c.points.iter().any(|p| {
-                        let (x, y) = amp.backend_coord(&(p.f_hz, to_y(p.amplitude)));
-                        x >= x0 - px(2.0)
-                            && x <= x0 + w + px(2.0)
-                            && y <= caption_at.1 + h + px(1.0)
-                    })
-                })
-            };
-            let right = xs.end - px(6.0) - w;
-            if covers(caption_at.0) {
-                if right > caption_at.0 + w && !covers(right) {
-                    caption_at.0 = right;
-                } else {
-                    ground = false;
-                }
-            }
+            let drawn: Vec<(i32, i32)> = data
+                .curves
+                .iter()
+                .filter(|c| c.panel == at)
+                .flat_map(|c| &c.points)
+                .map(|p| amp.backend_coord(&(p.f_hz, to_y(p.amplitude))))
+                .collect();
+            (caption_at.0, ground) = caption_corner(
+                &drawn,
+                (caption_at.0, xs.end - px(6.0)),
+                caption_at.1,
+                (w, h),
+                px(2.0),
+            );
         }
         let caption_w = caption_size.map_or_else(
             || text_width(panel.y_label.chars().count(), 1.05 * text_px),
@@ -449,6 +445,31 @@ pub(crate) fn scaled(size: f64, legibility: Legibility) -> f64 {
     size * legibility.text_px / 12.8
 }
 
+/// Where a panel's caption `size` (w × h px) goes along its top line `top`, between `span`'s
+/// left edge and right end: its left edge, and whether it gets its light ground. At the left
+/// unless a curve point (`drawn`, px) lies under it; then at the right if none lies there; else
+/// at the left without its ground, so that the curve stays in sight.
+pub(crate) fn caption_corner(
+    drawn: &[(i32, i32)],
+    span: (i32, i32),
+    top: i32,
+    size: (i32, i32),
+    pad: i32,
+) -> (i32, bool) {
+    let (w, h) = size;
+    let covers = |x0: i32| {
+        drawn
+            .iter()
+            .any(|&(x, y)| x >= x0 - pad && x <= x0 + w + pad && y <= top + h + pad)
+    };
+    let right = span.1 - w;
+    match (covers(span.0), right > span.0 + w && !covers(right)) {
+        (false, _) => (span.0, true),
+        (true, true) => (right, true),
+        (true, false) => (span.0, false),
+    }
+}
+
 /// At most `wanted` ticks along `span` device pixels, kept `spacing` CSS pixels apart (so
 /// that large text on a small chart does not print its tick labels over each other), and at
 /// least two.
@@ -497,4 +518,39 @@ fn draw_line(
             .map_err(|e| e.to_string())?;
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use wasm_bindgen_test::wasm_bindgen_test;
+
+    // The chart is the page's (wasm32 only): these run in Node, with the wasm tests.
+    #[wasm_bindgen_test]
+    fn a_caption_keeps_off_the_curves_and_ticks_keep_apart() {
+        let (span, top, size, pad) = ((60, 560), 10, (120, 16), 2);
+        // Nothing under it: top left, on its ground.
+        assert_eq!(
+            caption_corner(&[(100, 200)], span, top, size, pad),
+            (60, true)
+        );
+        // A peak under the top left: top right.
+        let peak = [(90, 12), (300, 150)];
+        assert_eq!(caption_corner(&peak, span, top, size, pad), (440, true));
+        // Curves under both corners: top left without its ground.
+        let both = [(90, 12), (500, 20)];
+        assert_eq!(caption_corner(&both, span, top, size, pad), (60, false));
+        // Too narrow a panel for a second place: the left, without its ground.
+        assert_eq!(
+            caption_corner(&peak, (60, 250), top, size, pad),
+            (60, false)
+        );
+        // Ticks: a 300 px axis at 1 px per CSS px with labels 30 px apart holds 10; large
+        // text (60 px) 5; a tiny panel still two; never more than wanted.
+        assert_eq!(tick_count(300.0, 1.0, 30.0, 6), 6);
+        assert_eq!(tick_count(300.0, 1.0, 60.0, 6), 5);
+        assert_eq!(tick_count(600.0, 2.0, 60.0, 6), 5);
+        assert_eq!(tick_count(20.0, 1.0, 60.0, 6), 2);
+        assert_eq!(tick_count(f64::NAN, 1.0, 60.0, 6), 2);
+    }
 }
