@@ -19,6 +19,17 @@ pub struct Props {
 #[component]
 pub fn ModesTable(props: &Props) -> Html {
     let state = use_context::<StateHandle>().expect("state context");
+    // Another model opens at the top of its table (the box kept its scroll: a one-mode model
+    // opened after scrolling showed its advice, its row scrolled past).
+    let box_ref = use_node_ref();
+    {
+        let box_ref = box_ref.clone();
+        use_effect_with(state.document, move |_| {
+            if let Some(b) = box_ref.cast::<web_sys::Element>() {
+                b.set_scroll_top(0);
+            }
+        });
+    }
     let Ok(analysis) = props.results.analysis.as_ref() else {
         return html! { <p class="muted">{ "No modes: the model could not be analysed." }</p> };
     };
@@ -28,7 +39,7 @@ pub fn ModesTable(props: &Props) -> Html {
     let mounts = crate::draw::advice::detached_note(&state.file, &state.model)
         .map(|text| html! { <p class="advice" id="mount-advice" role="status">{ text }</p> });
     if modes.is_empty() {
-        return html! { <div class="modes">{ for advice }{ for mounts }</div> };
+        return html! { <div class="modes" ref={box_ref}>{ for advice }{ for mounts }</div> };
     }
     let proportional = modes.proportional;
     let raise = props
@@ -37,7 +48,7 @@ pub fn ModesTable(props: &Props) -> Html {
         .and_then(|e| crate::draw::advice::raise(&props.results.model, &e, state.view.mode));
     let selected = (state.view.animation == Animation::Mode).then_some(state.view.mode);
     html! {
-        <div class="modes">
+        <div class="modes" ref={box_ref}>
             { for advice }
             { for mounts }
             <ModeRows results={props.results.clone()} {selected} dispatch={state.dispatcher()} />
