@@ -272,13 +272,7 @@ fn hidden_outputs_stay_with_their_curves_when_a_model_gets_its_first_output() {
         "and its undo"
     );
     // Renaming the first body keeps its motions' curves, hidden ones too.
-    let renamed = hidden
-        .apply(Action::Edit {
-            target: Target::Body(0),
-            key: "id".into(),
-            text: "frame".into(),
-        })
-        .unwrap();
+    let renamed = edit(&hidden, Target::Body(0), "id", "frame");
     assert_eq!(renamed.file.bodies[0].id, "frame");
     assert_eq!(renamed.view.hidden, vec![y], "after a rename");
     // Deleting the output by hand brings the motions back as they were drawn: all shown.
@@ -1251,13 +1245,7 @@ fn a_hidden_output_stays_hidden_while_its_body_is_dragged_and_edited() {
     assert_eq!(done.view.hidden, vec![1]);
     let undone = done.apply(Action::Undo).unwrap();
     assert_eq!(undone.view.hidden, vec![1], "after undo");
-    let moved = undone
-        .apply(Action::Edit {
-            target: Target::Output(1),
-            key: "at.x".into(),
-            text: "0.123".into(),
-        })
-        .unwrap();
+    let moved = edit(&undone, Target::Output(1), "at.x", "0.123");
     assert_ne!(moved.file, undone.file, "the field moved the output");
     assert_eq!(moved.view.hidden, vec![1], "after its point is typed");
 }
@@ -1354,13 +1342,7 @@ fn undo_brings_back_a_deleted_hidden_output_hidden() {
     );
     // Toggling a curve is no step of its own: an undo of an edit that keeps the curves keeps
     // what was toggled since.
-    let edited = s
-        .apply(Action::Edit {
-            target: Target::Body(0),
-            key: "mass".into(),
-            text: "12".into(),
-        })
-        .unwrap();
+    let edited = edit(&s, Target::Body(0), "mass", "12");
     let toggled = edited.apply(Action::ToggleOutput(1)).unwrap();
     assert_eq!(toggled.apply(Action::Undo).unwrap().view.hidden, vec![1]);
 }
