@@ -53,7 +53,8 @@ pub fn App() -> Html {
         if storage::reduced_motion() {
             state.view.playing = false;
         }
-        (share::opened(state, &share::fragment()), autosave)
+        let (state, linked) = share::opened(state, &share::fragment());
+        (state, autosave, linked)
     });
     let state: StateHandle = {
         let boot = boot.clone();
@@ -500,7 +501,7 @@ pub fn App() -> Html {
     // The model of the link in the address, while the page shows it: once the student edits
     // it (or opens another), the address no longer says what the page shows, and the fragment
     // is taken off, so that the same link pasted again opens its model again.
-    let linked = use_mut_ref(|| share::linked_file(&share::fragment()));
+    let linked = use_mut_ref(|| boot.2.clone());
     {
         let (linked, latest) = (linked.clone(), latest.clone());
         let settled = state.gesture.is_none() && !state.embed;
@@ -518,8 +519,9 @@ pub fn App() -> Html {
         let (dispatcher, latest) = (state.dispatcher(), latest.clone());
         use_effect_with((), move |_| {
             let on_hash = Closure::<dyn FnMut()>::new(move || {
-                *linked.borrow_mut() = share::linked_file(&share::fragment());
-                for action in share::open_fragment(&latest.borrow(), &share::fragment()) {
+                let actions = share::open_fragment(&latest.borrow(), &share::fragment());
+                *linked.borrow_mut() = share::linked_file(&actions);
+                for action in actions {
                     dispatcher.dispatch(action);
                 }
             });

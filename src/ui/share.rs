@@ -65,9 +65,13 @@ fn page_address() -> String {
     }
 }
 
-/// The model a fragment carries, if it carries one that opens.
-pub fn linked_file(fragment: &str) -> Option<ModelFile> {
-    Some(share::decode(fragment).ok()?.model?.file)
+/// The model that `actions` (a fragment's, from [`open_fragment`]) open, if they open one: read
+/// from them rather than by decoding the fragment a second time.
+pub fn linked_file(actions: &[Action]) -> Option<ModelFile> {
+    actions.iter().find_map(|a| match a {
+        Action::OpenShared { file, .. } => Some((**file).clone()),
+        _ => None,
+    })
 }
 
 /// The address once the page shows another model than its link's (without a reload or a
@@ -157,11 +161,14 @@ pub fn open_fragment(state: &AppState, fragment: &str) -> Vec<Action> {
     }
 }
 
-/// `state` with `fragment` opened (at the page's start).
-pub fn opened(state: AppState, fragment: &str) -> AppState {
-    open_fragment(&state, fragment)
+/// `state` with `fragment` opened (at the page's start), and the model it opened, if any.
+pub fn opened(state: AppState, fragment: &str) -> (AppState, Option<ModelFile>) {
+    let actions = open_fragment(&state, fragment);
+    let linked = linked_file(&actions);
+    let state = actions
         .into_iter()
-        .fold(state, |s, a| s.apply(a.clone()).unwrap_or(s))
+        .fold(state, |s, a| s.apply(a.clone()).unwrap_or(s));
+    (state, linked)
 }
 
 #[derive(Properties, PartialEq)]
