@@ -951,7 +951,7 @@ pub fn empty_model() -> ModelFile {
 }
 
 /// The identity of a chart curve across edits: the body's id, the point and the axis.
-pub type ProbeId = (String, [u64; 2], Axis);
+type ProbeId = (String, [u64; 2], Axis);
 
 fn probe_identity(model: &Model, p: &Probe) -> ProbeId {
     let id = model

@@ -499,8 +499,8 @@ pub fn App() -> Html {
     }
 
     // The model of the link in the address, while the page shows it: once the student edits
-    // it (or opens another), the address no longer says what the page shows, and the fragment
-    // is taken off, so that the same link pasted again opens its model again.
+    // it (or opens another), the address no longer says what the page shows, and it follows
+    // (`share::follow_edit`), so that the same link pasted again opens its model again.
     let linked = use_mut_ref(|| boot.2.clone());
     {
         let (linked, latest) = (linked.clone(), latest.clone());
