@@ -294,6 +294,12 @@ test("on a phone a vertical swipe over the chart scrolls the page, a sideways dr
       cells.filter((c) => c.getBoundingClientRect().right > innerWidth + 0.5).map((c) => c.textContent.slice(0, 30)));
     assert.deepEqual(past, [], "the designer's numbers run past the screen");
     await page.locator("#designer-numbers").screenshot({ path: join(SHOTS, "44b-phone-designer-numbers.png") });
+    // The Method view's entries of K are tapped to name their springs: each at least 24 px tall.
+    await page.click("#glass-method");
+    await page.waitForSelector(".matrix-table td[tabindex]");
+    const low = await page.$$eval(".matrix-table td[tabindex]", (cells) =>
+      cells.map((c) => c.getBoundingClientRect().height).filter((h) => h < 24));
+    assert.deepEqual(low, [], "entries of K under 24 px tall");
     assert.deepEqual(errors, []);
   } finally {
     await context.close();
