@@ -951,7 +951,7 @@ impl<'a> Harmonic<'a> {
 /// `c = a b`, the sweep's dense products: natively from [`FAER_PRODUCT_FROM`] on by faer's
 /// kernel, else by nalgebra's; in the page (which does not link faer) with WebAssembly SIMD
 /// ([`super::simd`]).
-fn product(c: &mut DMatrix<f64>, a: &DMatrix<f64>, b: &DMatrix<f64>) {
+pub(super) fn product(c: &mut DMatrix<f64>, a: &DMatrix<f64>, b: &DMatrix<f64>) {
     debug_assert!(a.ncols() == b.nrows() && c.nrows() == a.nrows() && c.ncols() == b.ncols());
     if a.ncols() == 0 {
         c.fill(0.0);

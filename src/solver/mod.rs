@@ -19,6 +19,7 @@ pub mod energy;
 pub mod error;
 pub mod harmonic;
 pub mod hqr;
+pub mod lowrank;
 pub mod modes;
 pub mod periodic;
 pub mod runup;

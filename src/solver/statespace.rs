@@ -15,8 +15,11 @@
 //! pair is matched to the coupled undamped mode of nearest frequency (in order, when the
 //! counts agree); an elastic mode left without a pair is overdamped.
 //!
-//! The eigenvalues come from [`super::hqr`], with nalgebra's `Schur` as the fallback; the
-//! iterations both may spend are a [`Budget`] (the default one converges on every model seen;
+//! The eigenvalues come from [`super::lowrank`] where the dashpots' components are few for
+//! the modes (the roots of the characteristic polynomial through an r × r determinant),
+//! else, or where it declines, from [`super::hqr`] (natively faer's for large matrices),
+//! with nalgebra's `Schur` as the fallback; the iterations the last two may spend are a
+//! [`Budget`] (the default one converges on every model seen;
 //! [`with_budget`] narrows it, which is how the tests reach the fallback and the failure).
 
 use std::cell::Cell;
@@ -128,6 +131,11 @@ pub fn state_eigenvalues(
     keep: &[usize],
 ) -> Result<Vec<Complex<f64>>, SolveError> {
     let dashpots = DashpotModes::new(asm, modes);
+    if BUDGET.with(Cell::get) == Budget::DEFAULT
+        && let Some(values) = through_low_rank(asm, modes, keep, &dashpots)
+    {
+        return Ok(values);
+    }
     let (v, g) = (&dashpots.v, &dashpots.g);
     let n = keep.len();
     let c_hat = DMatrix::from_fn(n, n, |a, b| {
@@ -159,13 +167,66 @@ pub fn state_eigenvalues(
     // hardly deform by rounding of its shape read ζ = 8.8e-35, which is 0), and is taken as 0.
     let resolution = 4.0 * (a.nrows() as f64) * f64::EPSILON * a.amax();
     let mut values = matrix_eigenvalues(a, BUDGET.with(Cell::get))?;
-    for l in &mut values {
+    real_parts_to_resolution(&mut values, resolution);
+    Ok(values)
+}
+
+/// Real parts at most `resolution` (a few N ε |A|, the rounding of a backward-stable
+/// eigensolver) are taken as 0.
+fn real_parts_to_resolution(values: &mut [Complex<f64>], resolution: f64) {
+    for l in values {
         if l.re.abs() <= resolution {
             l.re = 0.0;
         }
     }
-    Ok(values)
 }
+
+/// [`state_eigenvalues`] by [`super::lowrank`], where its iterations cost less than the QR
+/// iteration's (about `12 N³` for the N × N state matrix) would: few dashpot components for
+/// the modes (on the 30-body chain, 10 for 90 modes, the damped poles take 3.9 ms instead of
+/// 10.8). `None` where they would not, or did not settle.
+fn through_low_rank(
+    asm: &Assembly,
+    modes: &Modes,
+    keep: &[usize],
+    dashpots: &DashpotModes,
+) -> Option<Vec<Complex<f64>>> {
+    let omega: Vec<f64> = keep
+        .iter()
+        .map(|&i| if modes.rigid[i] { 0.0 } else { modes.omega[i] })
+        .collect();
+    let rigid: Vec<bool> = keep.iter().map(|&i| modes.rigid[i]).collect();
+    let d: Vec<f64> = keep
+        .iter()
+        .map(|&i| asm.alpha + asm.beta * modes.omega[i] * modes.omega[i])
+        .collect();
+    let (v, g) = (&dashpots.v, &dashpots.g);
+    let b = DMatrix::from_fn(g.len(), keep.len(), |r, a| g[r].sqrt() * v[(r, keep[a])]);
+    let f = super::lowrank::Factored {
+        omega: &omega,
+        rigid: &rigid,
+        d: &d,
+        b: &b,
+    };
+    let order = f.order();
+    let qr = 12 * order * order * order;
+    if f.cost_per_iteration() * LOW_RANK_ITERATIONS > qr {
+        return None;
+    }
+    let mut values = super::lowrank::eigenvalues(&f)?;
+    // As for the QR iteration's: the state matrix's largest entry is an ω or a diagonal entry
+    // of Ĉ (positive semidefinite, so no entry exceeds its largest diagonal one).
+    let largest = omega
+        .iter()
+        .copied()
+        .chain((0..keep.len()).map(|a| d[a] + b.column(a).norm_squared()))
+        .fold(0.0, f64::max);
+    real_parts_to_resolution(&mut values, 4.0 * (order as f64) * f64::EPSILON * largest);
+    Some(values)
+}
+
+/// The iterations [`through_low_rank`] is assumed to take, for its choice.
+const LOW_RANK_ITERATIONS: usize = 6;
 
 /// The eigenvalues of a real square matrix: [`super::hqr`], else nalgebra's `Schur`, within
 /// `budget`.
