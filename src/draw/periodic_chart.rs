@@ -62,7 +62,7 @@ pub fn draw_harmonics(
     let (_, height) = root.dim_in_pixel();
     let panels = match (forces.is_empty(), moments.is_empty()) {
         (false, false) => {
-            let (a, b) = root.split_vertically((height as f64 * 0.62) as i32);
+            let (a, b) = root.split_vertically((height as f64 * 0.56) as i32);
             vec![(a, forces), (b, moments)]
         }
         (true, false) => vec![(root.clone(), moments)],
@@ -76,13 +76,18 @@ pub fn draw_harmonics(
             .fold(0.0, f64::max)
             .max(f64::MIN_POSITIVE);
         let unit = COMPONENTS[components[0]].1;
+        let x_area = if k == last { area(36.0) } else { px(4.0) };
+        // Each bar's label stands over it: room above the tallest bar for a line of text.
+        let label_px = super::chart::scaled(10.5, legibility) * dpr;
+        let plot_px = f64::from(panel.dim_in_pixel().1) - f64::from(px(12.0) + x_area);
+        let headroom = label_headroom(label_px, plot_px);
         let mut chart = ChartBuilder::on(&panel)
             .margin_top(px(12.0))
             .margin_right(px(16.0))
             .margin_left(px(6.0))
-            .x_label_area_size(if k == last { area(36.0) } else { px(4.0) })
+            .x_label_area_size(x_area)
             .y_label_area_size(area(74.0))
-            .build_cartesian_2d(-0.5..top + 0.5, 0.0..largest * 1.2)
+            .build_cartesian_2d(-0.5..top + 0.5, 0.0..largest * (1.0 + headroom))
             .map_err(|e| e.to_string())?;
         let plot_h = chart.plotting_area().dim_in_pixel().1;
         let order_label = |v: &f64| {
@@ -148,17 +153,34 @@ pub fn draw_harmonics(
                 } else {
                     format!("{} {}°", COMPONENTS[c].0, sig(p.phase_deg, 3))
                 };
+                use plotters::style::text_anchor::{HPos, Pos, VPos};
+                let style = TextStyle::from(font(10.5))
+                    .color(&RGBColor(60, 60, 60))
+                    .pos(Pos::new(HPos::Center, VPos::Bottom));
+                let gap = 0.25 * label_px / plot_px.max(1.0) * largest * (1.0 + headroom);
                 chart
                     .draw_series(std::iter::once(Text::new(
                         text,
-                        (x0, p.amplitude + 0.04 * largest * 1.2),
-                        font(10.5).color(&RGBColor(60, 60, 60)),
+                        (x0 + width * 0.46, p.amplitude + gap),
+                        style,
                     )))
                     .map_err(|e| e.to_string())?;
             }
         }
     }
     root.present().map_err(|e| e.to_string())
+}
+
+/// The room over the tallest bar, as a fraction of its height, that a bar's label of
+/// `label_px` needs (with a quarter line above and below it) in a plot `plot_px` tall: at
+/// least a fifth; more in a short panel (the moments' under the forces'), where a fifth of the
+/// bar would cut the label.
+fn label_headroom(label_px: f64, plot_px: f64) -> f64 {
+    let line = 1.5 * label_px;
+    if plot_px <= 2.0 * line {
+        return 1.0;
+    }
+    (line / (plot_px - line)).max(0.2)
 }
 
 /// Draws one period of `period`: the total response thick, over the static part (grey,
@@ -249,4 +271,30 @@ pub fn draw_period(
         .draw_series(LineSeries::new(points, thin(INK.to_rgba(), 2.5)))
         .map_err(|e| e.to_string())?;
     root.present().map_err(|e| e.to_string())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use wasm_bindgen_test::wasm_bindgen_test;
+
+    // The page's charts (wasm32 only): these run in Node, with the wasm tests.
+    #[wasm_bindgen_test]
+    fn a_bar_label_has_room_over_the_tallest_bar() {
+        for label in [10.5, 13.0, 21.0, 26.0] {
+            for plot in [30.0, 40.0, 60.0, 150.0, 400.0] {
+                let h = label_headroom(label, plot);
+                // Pixels between the tallest bar's top and the plot's top: a gap of a quarter
+                // line and the line itself fit (or the bar takes at most half a tiny plot).
+                let room = plot * h / (1.0 + h);
+                assert!(
+                    room >= 1.25 * label || h == 1.0,
+                    "{label} px label, {plot} px plot: {room} px"
+                );
+                assert!(h >= 0.2);
+            }
+        }
+        // A tall plot keeps the bars at five sixths of it, as before.
+        assert_eq!(label_headroom(10.5, 400.0), 0.2);
+    }
 }
