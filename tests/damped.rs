@@ -73,6 +73,63 @@ fn overdamped_mode_and_pairing() {
     }
 }
 
+/// A light mode beside a heavily damped one keeps its damping: SDOFs of 1 kg on 1 N/m with
+/// 2e-5 N·s/m (ζ = 1e-5 exactly) and of 1 kg on 1e12 N/m with 1e10 N·s/m (overdamped). The
+/// state matrix's largest entry is 1e10, so a real part below a few N ε of it, 1e-5 here, is
+/// not rounding for a root known to its own size (it was read as ζ = 0).
+#[wasm_bindgen_test(unsupported = test)]
+fn a_light_mode_beside_a_heavily_damped_one_keeps_its_damping() {
+    let m = model(&oscillators(&[(1.0, 1.0, 2e-5), (1.0, 1e12, 1e10)]));
+    let a = Analysis::new(&m).unwrap();
+    let d = a.modes.damping[0];
+    let zeta = d.ratio.expect("the light mode oscillates");
+    assert!((zeta - 1e-5).abs() < 1e-9 * 1e-5, "ζ {zeta}");
+    assert!((d.damped_omega.unwrap() - (1.0f64 - 1e-10).sqrt()).abs() < 1e-14);
+    assert!(a.modes.damping[1].overdamped);
+    // The stiff body's real poles: −c/m (1 ± sqrt(1 − 4km/c²)) / 2.
+    let mut real = a.poles.as_ref().unwrap().real.clone();
+    real.sort_by(f64::total_cmp);
+    let s = (1.0f64 - 4e12 / 1e20).sqrt();
+    for (got, want) in real
+        .iter()
+        .zip([-0.5e10 * (1.0 + s), -2.0 * 1e12 / (1e10 * (1.0 + s))])
+    {
+        assert!((got - want).abs() < 1e-10 * want.abs(), "{got} vs {want}");
+    }
+}
+
+/// A locked absorber: a 1e9 N·s/m dashpot across the 400 N/m spring between a 10 kg block
+/// (1e4 N/m to ground) and a 0.5 kg mass. The two move as one, at sqrt(1e4 / 10.5) rad/s:
+/// one oscillating pair; the other mode is overdamped (real poles near −2.1e9 and −4e-7 1/s),
+/// and no real pole is read as an oscillation at 1e-49 Hz (which had taken the pairing).
+#[wasm_bindgen_test(unsupported = test)]
+fn a_locked_absorber_has_one_oscillating_pair() {
+    let m = model(
+        r#"{"format": "damperlab-model", "version": 1, "bodies": [
+            {"id": "m0", "mass": 10, "position": [0, 0], "guide": ["x"]},
+            {"id": "m1", "mass": 0.5, "position": [1, 0], "guide": ["x"]}],
+          "springs": [
+            {"id": "k0", "kind": "coil", "from": "ground", "to": "m0", "from_at": [-1, 0], "to_at": [0, 0], "k": 1e4},
+            {"id": "k1", "kind": "coil", "from": "m0", "to": "m1", "from_at": [0, 0], "to_at": [1, 0], "k": 400}],
+          "dampers": [
+            {"id": "c0", "kind": "coil", "from": "m0", "to": "m1", "from_at": [0, 0], "to_at": [1, 0], "c": 1e9}]}"#,
+    );
+    let a = Analysis::new(&m).unwrap();
+    let poles = a.poles.as_ref().unwrap();
+    assert_eq!(poles.oscillating.len(), 1, "{:?}", poles.oscillating);
+    let locked = (1e4f64 / 10.5).sqrt();
+    assert!((poles.oscillating[0].omega_n - locked).abs() < 1e-6 * locked);
+    assert_eq!(poles.real.len(), 2);
+    assert_eq!(poles.overdamped.len(), 1);
+    let oscillating = a
+        .modes
+        .damping
+        .iter()
+        .filter(|d| d.damped_omega.is_some())
+        .count();
+    assert_eq!(oscillating, 1);
+}
+
 /// A dashpot that no motion of a mode deforms leaves that mode's ζ at exactly 0, not the
 /// rounding of its shape (8.8e-35 before): a block on a vertical coil and two bushings, and a
 /// free body hung from its top centre by a vertical dashpot, which the block's sway and

@@ -210,20 +210,34 @@ fn through_low_rank(
     };
     let order = f.order();
     let qr = 12 * order * order * order;
-    if f.cost_per_iteration() * LOW_RANK_ITERATIONS > qr {
+    // Small problems take it whatever the count says: both routes cost microseconds there,
+    // and its roots are each accurate to their own size where the QR iteration's are accurate
+    // to the largest entry's (a light mode's ζ = 1e-5 beside a 1e10 N·s/m dashpot).
+    if order > ALWAYS_LOW_RANK_UP_TO && f.cost_per_iteration() * LOW_RANK_ITERATIONS > qr {
         return None;
     }
     let mut values = super::lowrank::eigenvalues(&f)?;
-    // As for the QR iteration's: the state matrix's largest entry is an ω or a diagonal entry
-    // of Ĉ (positive semidefinite, so no entry exceeds its largest diagonal one).
-    let largest = omega
-        .iter()
-        .copied()
-        .chain((0..keep.len()).map(|a| d[a] + b.column(a).norm_squared()))
-        .fold(0.0, f64::max);
-    real_parts_to_resolution(&mut values, 4.0 * (order as f64) * f64::EPSILON * largest);
+    // The iteration starts off the real axis, so a real root comes back with an imaginary
+    // part at the rounding (1e-48 on −4e-7 beside a 1e9 N·s/m dashpot): it is real, as the QR
+    // iteration returns it, before anything reads it as an oscillation. And each root is
+    // accurate to its own size (not the largest entry's, as the QR iteration's): a real part
+    // within a few N ε of |λ| is rounding, a larger one damping (ζ = 1e-5 beside a dashpot
+    // whose entry is 1e10 is kept).
+    let resolution = 4.0 * (order as f64) * f64::EPSILON;
+    for l in &mut values {
+        let size = l.norm();
+        if l.im.abs() <= REAL_TOLERANCE * size {
+            l.im = 0.0;
+        }
+        if l.re.abs() <= resolution * size {
+            l.re = 0.0;
+        }
+    }
     Some(values)
 }
+
+/// State matrices up to this order always try [`through_low_rank`] first.
+const ALWAYS_LOW_RANK_UP_TO: usize = 40;
 
 /// The iterations [`through_low_rank`] is assumed to take, for its choice.
 const LOW_RANK_ITERATIONS: usize = 6;
