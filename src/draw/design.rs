@@ -229,7 +229,7 @@ pub fn plan(
     });
     lines.push(Line {
         what: "participation nᵀTφ".to_owned(),
-        value: format!("{} kg^-½", sig(design.participation, 4)),
+        value: format!("{} kg⁻½", sig(design.participation, 4)),
         why: if design.repeated_modes.len() > 1 {
             format!(
                 "how far the point moves along n per unit of the modes {} together (a repeated frequency)",
