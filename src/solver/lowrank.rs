@@ -59,8 +59,12 @@ impl Factored<'_> {
 
     /// `Ĉ`'s diagonal.
     fn c_diagonal(&self) -> Vec<f64> {
-        (0..self.b.ncols())
-            .map(|i| self.d[i] + self.b.column(i).norm_squared())
+        let r = self.b.nrows();
+        self.b
+            .as_slice()
+            .chunks(r.max(1))
+            .zip(self.d)
+            .map(|(column, d)| d + column.iter().map(|v| v * v).sum::<f64>())
             .collect()
     }
 
@@ -74,9 +78,11 @@ impl Factored<'_> {
             let (a, b) = pairs[row];
             self.b[(a, i)] * self.b[(b, i)]
         });
-        // h and h' at every point (modes × points, real and imaginary parts apart), and the
-        // denominators' Σ den'/den.
-        let mut h = [(); 4].map(|_| DMatrix::zeros(n, points));
+        // h and h' at every point, as the columns of one n × 4K matrix (Re h, Im h, Re h',
+        // Im h' for the K points, block by block), so that one product P H gives R and R'
+        // everywhere; and the denominators' Σ den'/den.
+        let mut h = DMatrix::zeros(n, 4 * points);
+        let hs = h.as_mut_slice();
         let mut out = vec![C64::new(0.0, 0.0); points];
         let mut bad = vec![false; points];
         for (k, &s) in z.iter().enumerate() {
@@ -97,23 +103,22 @@ impl Factored<'_> {
                     // On a pole of h: no value here (the caller falls back).
                     bad[k] = true;
                 }
-                h[0][(i, k)] = hi.re;
-                h[1][(i, k)] = hi.im;
-                h[2][(i, k)] = dhi.re;
-                h[3][(i, k)] = dhi.im;
+                for (block, v) in [hi.re, hi.im, dhi.re, dhi.im].into_iter().enumerate() {
+                    hs[(block * points + k) * n + i] = v;
+                }
             }
         }
-        let mut e = [(); 4].map(|_| DMatrix::zeros(pairs.len(), points));
-        for (e, h) in e.iter_mut().zip(&h) {
-            super::harmonic::product(e, &p, h);
-        }
+        let mut e = DMatrix::zeros(pairs.len(), 4 * points);
+        super::harmonic::product(&mut e, &p, &h);
+        let (es, m_rows) = (e.as_slice(), pairs.len());
+        let at = |block: usize, row: usize, k: usize| es[(block * points + k) * m_rows + row];
         // tr(R⁻¹ R') point by point: R X = R' solved for X, its diagonal summed.
         let mut m = vec![C64::new(0.0, 0.0); r * r];
         let mut x = vec![C64::new(0.0, 0.0); r * r];
         for (k, (out, bad)) in out.iter_mut().zip(bad.iter_mut()).enumerate() {
             for (row, &(a, b)) in pairs.iter().enumerate() {
-                let rv = C64::new(e[0][(row, k)], e[1][(row, k)]);
-                let dv = C64::new(e[2][(row, k)], e[3][(row, k)]);
+                let rv = C64::new(at(0, row, k), at(1, row, k));
+                let dv = C64::new(at(2, row, k), at(3, row, k));
                 let diagonal = if a == b { 1.0 } else { 0.0 };
                 m[a * r + b] = rv + diagonal;
                 m[b * r + a] = rv + diagonal;
@@ -235,7 +240,12 @@ pub fn eigenvalues(f: &Factored) -> Option<Vec<Complex<f64>>> {
     }
     // A mode no dashpot deforms keeps its own poles exactly, where this evaluation divides
     // by zero: such modes are for the QR iteration (the callers leave them out anyway).
-    if f.b.nrows() == 0 || (0..f.b.ncols()).any(|i| f.b.column(i).iter().all(|&v| v == 0.0)) {
+    if f.b.nrows() == 0
+        || f.b
+            .as_slice()
+            .chunks(f.b.nrows())
+            .any(|column| column.iter().all(|&v| v == 0.0))
+    {
         return None;
     }
     let mut z = f.starting_points();
