@@ -27,6 +27,8 @@ use crate::model::C64;
 
 /// Iterations before the QR iteration takes over.
 pub const MAX_ITERATIONS: usize = 40;
+/// …or this many, if a quarter of the roots have not settled by then.
+const GIVE_UP_AFTER: usize = 12;
 /// A root has settled when its step is at most this fraction of its size.
 const SETTLED: f64 = 1e-14;
 /// …or when it is at most this fraction and no longer halves.
@@ -251,10 +253,16 @@ pub fn eigenvalues(f: &Factored) -> Option<Vec<Complex<f64>>> {
     let mut z = f.starting_points();
     let mut settled = vec![false; order];
     let mut last_step = vec![f64::INFINITY; order];
-    for _ in 0..MAX_ITERATIONS {
+    for iteration in 0..MAX_ITERATIONS {
         let active: Vec<usize> = (0..order).filter(|&k| !settled[k]).collect();
         if active.is_empty() {
             break;
+        }
+        // Simple roots settle in a few iterations; a quarter of them still moving after a dozen
+        // is many multiple ones, converging linearly towards a result the cluster test
+        // would refuse: hand over now rather than after [`MAX_ITERATIONS`].
+        if iteration >= GIVE_UP_AFTER && 4 * active.len() > order {
+            return None;
         }
         let points: Vec<C64> = active.iter().map(|&k| z[k]).collect();
         let ratio = f.log_derivative(&points);
@@ -413,6 +421,39 @@ mod tests {
             .or_else(|| super::super::hqr::eigenvalues(state_matrix(&f)))
             .unwrap();
         assert_same(&got, &want, 1e-12, "repeated pair");
+    }
+
+    #[wasm_bindgen_test(unsupported = test)]
+    fn two_identical_machines_are_left_to_the_qr_iteration() {
+        // Two uncoupled copies of one damped 6-mode machine: every root of p is double, and
+        // the roots converge only linearly; this declines after a dozen iterations instead of
+        // spending forty on an answer the cluster test would refuse.
+        let mut rng = crate::test_rng::Xorshift::new(0x2545F4914F6CDD1D);
+        let omega: Vec<f64> = (0..6).map(|i| 1.0 + i as f64 + rng.unit()).collect();
+        let half = DMatrix::from_fn(2, 6, |_, _| 0.3 * (rng.unit() - 0.5));
+        let mut b = DMatrix::zeros(4, 12);
+        for copy in 0..2 {
+            b.view_mut((2 * copy, 6 * copy), (2, 6)).copy_from(&half);
+        }
+        let omega: Vec<f64> = omega.iter().chain(&omega).copied().collect();
+        let f = Factored {
+            omega: &omega,
+            rigid: &[false; 12],
+            d: &[0.0; 12],
+            b: &b,
+        };
+        assert_eq!(eigenvalues(&f), None);
+        // One copy alone is found, and equals the QR iteration's.
+        let one = half.clone();
+        let f1 = Factored {
+            omega: &omega[..6],
+            rigid: &[false; 6],
+            d: &[0.0; 6],
+            b: &one,
+        };
+        let ours = eigenvalues(&f1).expect("one machine settles");
+        let theirs = super::super::hqr::eigenvalues(state_matrix(&f1)).unwrap();
+        assert_same(&ours, &theirs, 1e-12 * 8.0, "one machine");
     }
 
     #[wasm_bindgen_test(unsupported = test)]
