@@ -11,15 +11,19 @@
 //! with `den_i = s² + d_i s + ω_i²`, `h_i = s / den_i` for an elastic mode and `den_i = s + d_i`,
 //! `h_i = 1 / den_i` for a rigid one. So `p'/p = Σ den_i'/den_i + tr(R⁻¹ R')` costs an r × r
 //! matrix per point instead of the 2n × 2n state matrix, and for all the points of one
-//! iteration `R` and `R'` are two products of an (r(r+1)/2) × n matrix with n × N ones.
+//! iteration `R` and `R'` come from one product of an (r(r+1)/2) × n matrix with an n × 4N
+//! one (`h` and `h'`, real and imaginary parts).
 //!
 //! The Ehrlich–Aberth iteration moves every approximation `z_k` by
 //! `w_k = N_k / (1 − N_k Σ_{j≠k} 1/(z_k − z_j))`, `N_k = p(z_k)/p'(z_k)`: Newton's step
 //! with the other approximations repelling (so that two never settle on one simple root),
 //! cubically convergent near simple roots. It starts from each mode's own damped poles (the
 //! poles with only `Ĉ`'s diagonal), a little off the real axis so that real and complex roots
-//! are reached alike. It gives up (and [`super::hqr`] takes over) when some root has not
-//! settled within [`MAX_ITERATIONS`], or the roots' sum is not the state matrix's trace.
+//! are reached alike. It declines (and [`super::hqr`] takes over) when some root has not
+//! settled within [`MAX_ITERATIONS`] (or a quarter of them within [`GIVE_UP_AFTER`]), when
+//! two roots lie within [`CLUSTER`] of each other (a multiple root of p is known only to
+//! about √ε, though the matrix's eigenvalue may be well conditioned), when a mode has no
+//! dashpot, and when the roots' sum is not the state matrix's trace.
 
 use nalgebra::{Complex, DMatrix};
 
