@@ -20,8 +20,8 @@
 //! cubically convergent near simple roots. It starts from each mode's own damped poles (the
 //! poles with only `Ĉ`'s diagonal), a little off the real axis so that real and complex roots
 //! are reached alike. It declines (and [`super::hqr`] takes over) when some root has not
-//! settled within [`MAX_ITERATIONS`] (or a quarter of them within [`GIVE_UP_AFTER`]), when
-//! two roots lie within [`CLUSTER`] of each other (a multiple root of p is known only to
+//! settled within [`MAX_ITERATIONS`] (or a quarter of them within a dozen), when
+//! two roots lie within 1e-5 of their size of each other (a multiple root of p is known only to
 //! about √ε, though the matrix's eigenvalue may be well conditioned), when a mode has no
 //! dashpot, and when the roots' sum is not the state matrix's trace.
 
