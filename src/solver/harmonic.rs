@@ -1137,15 +1137,28 @@ fn within(z: C64, bound: f64) -> bool {
 }
 
 /// `row −= f · pivot`, entry by entry.
+/// The row from `k` on whose entry in column `k` of the row-major r × r `m` is largest in
+/// modulus, and that entry's squared modulus: the partial pivot of elimination step k.
+pub(super) fn pivot_row(m: &[C64], r: usize, k: usize) -> (usize, f64) {
+    let (mut p, mut best) = (k, m[k * r + k].norm_sqr());
+    for i in k + 1..r {
+        let v = m[i * r + k].norm_sqr();
+        if v > best {
+            (p, best) = (i, v);
+        }
+    }
+    (p, best)
+}
+
 #[cfg(not(all(target_arch = "wasm32", target_feature = "simd128")))]
-fn sub_scaled(row: &mut [C64], pivot: &[C64], f: C64) {
+pub(super) fn sub_scaled(row: &mut [C64], pivot: &[C64], f: C64) {
     for (x, &u) in row.iter_mut().zip(pivot) {
         *x -= f * u;
     }
 }
 
 #[cfg(all(target_arch = "wasm32", target_feature = "simd128"))]
-use super::simd::sub_scaled;
+pub(super) use super::simd::sub_scaled;
 
 /// Solves the r × r complex system `m x = b` (row-major `m`; `b` becomes `x`) by Gaussian
 /// elimination with partial pivoting, each row i first divided by `row_size[i]`, the size of
@@ -1167,13 +1180,7 @@ fn solve_small(m: &mut [C64], b: &mut [C64], row_size: &[f64], r: usize) -> bool
     // Pivots are compared by squared modulus (the rows are scaled to at most about 1, so the
     // squares neither overflow nor, above the singularity threshold, underflow).
     for k in 0..r {
-        let (mut p, mut best) = (k, m[k * r + k].norm_sqr());
-        for i in k + 1..r {
-            let v = m[i * r + k].norm_sqr();
-            if v > best {
-                (p, best) = (i, v);
-            }
-        }
+        let (p, best) = pivot_row(m, r, k);
         if best <= 1e-28 || best == 0.0 {
             return false;
         }

@@ -27,6 +27,7 @@
 
 use nalgebra::{Complex, DMatrix};
 
+use super::harmonic::{pivot_row, sub_scaled};
 use crate::model::C64;
 
 /// Iterations before the QR iteration takes over.
@@ -74,16 +75,27 @@ impl Factored<'_> {
             .collect()
     }
 
-    /// `p'/p` at every point of `z` (the Newton steps are its inverses); `None` at a point
-    /// where `R` is singular to working precision, which is a root (`det R = p / Π den_i`).
-    fn log_derivative(&self, z: &[C64]) -> Vec<Option<C64>> {
-        let (r, n, points) = (self.b.nrows(), self.b.ncols(), z.len());
+    /// The pairs (a, b), a ≤ b, of B's rows, and P: row (a, b) holds `B_ai B_bi` over the
+    /// modes i, so that `P h` has R's entries. The same for every iteration.
+    fn pair_products(&self) -> (Vec<(usize, usize)>, DMatrix<f64>) {
+        let r = self.b.nrows();
         let pairs: Vec<(usize, usize)> = (0..r).flat_map(|a| (a..r).map(move |b| (a, b))).collect();
-        // Row (a, b) of P holds B_ai B_bi over the modes i, so that P h has R's entries.
-        let p = DMatrix::from_fn(pairs.len(), n, |row, i| {
+        let p = DMatrix::from_fn(pairs.len(), self.b.ncols(), |row, i| {
             let (a, b) = pairs[row];
             self.b[(a, i)] * self.b[(b, i)]
         });
+        (pairs, p)
+    }
+
+    /// `p'/p` at every point of `z` (the Newton steps are its inverses), with the pairs and P
+    /// of [`Self::pair_products`]; `None` at a point where `R` is singular to working
+    /// precision, which is a root (`det R = p / Π den_i`).
+    fn log_derivative(
+        &self,
+        (pairs, p): &(Vec<(usize, usize)>, DMatrix<f64>),
+        z: &[C64],
+    ) -> Vec<Option<C64>> {
+        let (r, n, points) = (self.b.nrows(), self.b.ncols(), z.len());
         // h and h' at every point, as the columns of one n × 4K matrix (Re h, Im h, Re h',
         // Im h' for the K points, block by block), so that one product P H gives R and R'
         // everywhere; and the denominators' Σ den'/den.
@@ -115,7 +127,7 @@ impl Factored<'_> {
             }
         }
         let mut e = DMatrix::zeros(pairs.len(), 4 * points);
-        super::harmonic::product(&mut e, &p, &h);
+        super::harmonic::product(&mut e, p, &h);
         let (es, m_rows) = (e.as_slice(), pairs.len());
         let at = |block: usize, row: usize, k: usize| es[(block * points + k) * m_rows + row];
         // tr(R⁻¹ R') point by point: R X = R' solved for X, its diagonal summed.
@@ -147,10 +159,9 @@ impl Factored<'_> {
             .collect()
     }
 
-    /// Each mode's own poles (with only `Ĉ`'s diagonal), nudged off the real axis by a
+    /// Each mode's own poles (with only `Ĉ`'s diagonal `c`), nudged off the real axis by a
     /// different small amount each.
-    fn starting_points(&self) -> Vec<C64> {
-        let c = self.c_diagonal();
+    fn starting_points(&self, c: &[f64]) -> Vec<C64> {
         let mut z = Vec::with_capacity(self.order());
         for (i, &ci) in c.iter().enumerate() {
             if self.rigid[i] {
@@ -186,13 +197,7 @@ impl Factored<'_> {
 /// `None` when a pivot is exactly zero (or not a number): `m` singular.
 fn trace_of_solve(m: &mut [C64], x: &mut [C64], r: usize) -> Option<C64> {
     for k in 0..r {
-        let (mut p, mut best) = (k, m[k * r + k].norm_sqr());
-        for i in k + 1..r {
-            let v = m[i * r + k].norm_sqr();
-            if v > best {
-                (p, best) = (i, v);
-            }
-        }
+        let (p, best) = pivot_row(m, r, k);
         if best == 0.0 || best.is_nan() {
             return None;
         }
@@ -210,12 +215,8 @@ fn trace_of_solve(m: &mut [C64], x: &mut [C64], r: usize) -> Option<C64> {
         for i in 0..r - k - 1 {
             let row = &mut below[i * r..(i + 1) * r];
             let f = row[k] * inv;
-            for (a, &u) in row[k + 1..].iter_mut().zip(&pivot[k + 1..]) {
-                *a -= f * u;
-            }
-            for (a, &u) in x_below[i * r..(i + 1) * r].iter_mut().zip(x_pivot) {
-                *a -= f * u;
-            }
+            sub_scaled(&mut row[k + 1..], &pivot[k + 1..], f);
+            sub_scaled(&mut x_below[i * r..(i + 1) * r], x_pivot, f);
         }
     }
     let mut trace = C64::new(0.0, 0.0);
@@ -254,7 +255,9 @@ pub fn eigenvalues(f: &Factored) -> Option<Vec<Complex<f64>>> {
     {
         return None;
     }
-    let mut z = f.starting_points();
+    let c = f.c_diagonal();
+    let products = f.pair_products();
+    let mut z = f.starting_points(&c);
     let mut settled = vec![false; order];
     let mut last_step = vec![f64::INFINITY; order];
     for iteration in 0..MAX_ITERATIONS {
@@ -269,7 +272,7 @@ pub fn eigenvalues(f: &Factored) -> Option<Vec<Complex<f64>>> {
             return None;
         }
         let points: Vec<C64> = active.iter().map(|&k| z[k]).collect();
-        let ratio = f.log_derivative(&points);
+        let ratio = f.log_derivative(&products, &points);
         let mut steps = Vec::with_capacity(active.len());
         for (&k, &g) in active.iter().zip(&ratio) {
             let Some(g) = g else {
@@ -321,7 +324,7 @@ pub fn eigenvalues(f: &Factored) -> Option<Vec<Complex<f64>>> {
     // The fixed points of the iteration are the roots, each as often as its multiplicity;
     // as a check on the whole, their sum is the trace, −tr Ĉ (to the square root of the
     // rounding, which is what a double root is known to).
-    let trace: f64 = -f.c_diagonal().iter().sum::<f64>();
+    let trace: f64 = -c.iter().sum::<f64>();
     let sum: C64 = z.iter().sum();
     let scale: f64 = z.iter().map(|z| z.norm()).sum();
     if (sum.re - trace).abs() > 1e-7 * scale || sum.im.abs() > 1e-7 * scale {

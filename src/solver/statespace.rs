@@ -167,18 +167,12 @@ pub fn state_eigenvalues(
     // hardly deform by rounding of its shape read ζ = 8.8e-35, which is 0), and is taken as 0.
     let resolution = 4.0 * (a.nrows() as f64) * f64::EPSILON * a.amax();
     let mut values = matrix_eigenvalues(a, BUDGET.with(Cell::get))?;
-    real_parts_to_resolution(&mut values, resolution);
-    Ok(values)
-}
-
-/// Real parts at most `resolution` (a few N ε |A|, the rounding of a backward-stable
-/// eigensolver) are taken as 0.
-fn real_parts_to_resolution(values: &mut [Complex<f64>], resolution: f64) {
-    for l in values {
+    for l in &mut values {
         if l.re.abs() <= resolution {
             l.re = 0.0;
         }
     }
+    Ok(values)
 }
 
 /// [`state_eigenvalues`] by [`super::lowrank`], where its iterations cost less than the QR
