@@ -464,14 +464,25 @@ impl<'a> Harmonic<'a> {
         let pairs: Vec<(usize, usize)> = (0..self.g.len())
             .flat_map(|a| (a..self.g.len()).map(move |b| (a, b)))
             .collect();
+        // In lane 0 of the sweep's systems (one set of them in the page's code), the others
+        // left empty.
         let s = |k: usize| {
             let (a, b) = pairs[k];
-            [(0..n).map(|i| inv_z[i] * (v[(a, i)] * v[(b, i)])).sum()]
+            let e: C64 = (0..n).map(|i| inv_z[i] * (v[(a, i)] * v[(b, i)])).sum();
+            std::array::from_fn(|l| if l == 0 { e } else { C64::new(0.0, 0.0) })
         };
-        let t = |a: usize| [(0..n).map(|i| q[i] * v[(a, i)]).sum()];
-        let mut small = Systems::<1>::new(self.g.len());
-        self.woodbury_core([omega], s, t, &mut small);
-        if small.solve([true]) != [true] {
+        let t = |a: usize| {
+            let e: C64 = (0..n).map(|i| q[i] * v[(a, i)]).sum();
+            std::array::from_fn(|l| if l == 0 { e } else { C64::new(0.0, 0.0) })
+        };
+        let mut small = Systems::<LANES>::new(self.g.len());
+        self.woodbury_core(
+            std::array::from_fn(|l| if l == 0 { omega } else { 1.0 }),
+            s,
+            t,
+            &mut small,
+        );
+        if !small.solve(std::array::from_fn(|l| l == 0))[0] {
             return false;
         }
         for i in 0..n {
