@@ -211,6 +211,26 @@ test("designing on a model without a load says there is nothing to reduce yet, t
   assert.deepEqual(errors, []);
 });
 
+test("the designer opened from the keyboard takes the focus, and gives it back when it closes", async () => {
+  const { page, errors } = await open(context, server.url);
+  const focused = () => page.evaluate(() => document.activeElement?.id || document.activeElement?.tagName);
+  await page.focus("#designer-open");
+  await page.keyboard.press("Enter");
+  await page.waitForFunction(() => document.activeElement?.id === "designer-body");
+  await page.keyboard.press("Escape");
+  await page.waitForSelector("#designer-open");
+  await page.waitForFunction(() => document.activeElement?.id === "designer-open");
+  // Closed by its × button, from the keyboard, too.
+  await page.keyboard.press("Enter");
+  await page.waitForFunction(() => document.activeElement?.id === "designer-body");
+  await page.focus('button[aria-label="Close the designer"]');
+  await page.keyboard.press("Enter");
+  await page.waitForSelector("#designer-open");
+  await page.waitForFunction(() => document.activeElement?.id === "designer-open");
+  assert.equal(await focused(), "designer-open");
+  assert.deepEqual(errors, []);
+});
+
 test("a run-up on a 90-DOF chain runs in slices, and a longer one is left to the command line", async () => {
   const { page, errors } = await open(context, server.url);
   const bin = process.env.DAMPERLAB_CLI;

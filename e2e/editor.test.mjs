@@ -535,12 +535,15 @@ test("on a phone, dragging a part by touch moves it with the finger and the page
     await page.waitForFunction((t) => window.scrollY > t + 50, top);
     assert.deepEqual((await model(page)).bodies[0].position, [0, 0], "the swipe moved the block");
     assert.equal(await page.isDisabled("#undo"), true, "the swipe made an undo step");
-    // A tap chooses the block; then the finger drags it.
+    // A tap chooses the block and leaves it where the finger is (its numbers are not
+    // scrolled to: that took the block off the screen); then the finger drags it.
     await page.locator("#model-canvas").scrollIntoViewIfNeeded();
+    const before = await page.evaluate(() => window.scrollY);
     await touchTap(page, [0.0, 0.0]);
     await page.waitForSelector("#field-body0-mass");
-    await page.locator("#model-canvas").scrollIntoViewIfNeeded();
+    await page.waitForTimeout(300);
     const scrolled = await page.evaluate(() => window.scrollY);
+    assert.equal(scrolled, before, "the tap scrolled the page");
     await touchDrag(page, [0.0, 0.0], [0.05, 0.0]);
     await tableChanged(page, original);
     const m = await model(page);

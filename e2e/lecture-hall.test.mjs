@@ -117,15 +117,17 @@ test("large text for the back row: the page and the canvases' labels grow, and i
     await page.waitForFunction((c) => window.__damperlab.charts > c, charts);
     assert.equal(await page.locator("#large-text").getAttribute("aria-pressed"), "true");
     assert.equal(await page.evaluate(() => getComputedStyle(document.documentElement).fontSize), "20px");
-    // The back row still sees the whole chart on the projector's first screen, and two rows of
-    // the table over it.
+    // The back row still sees the whole chart on the projector's first screen, and three rows
+    // of the table over it (the header's controls on one row).
     const chart = await page.locator(".chart-box").boundingBox();
     assert.ok(chart.y >= 0 && chart.y + chart.height <= 720.5, `the whole chart is on the 720 px screen: ${JSON.stringify(chart)}`);
     const rows = await page.locator(".panel-modes .modes").evaluate((box) => {
       const b = box.getBoundingClientRect();
       return [...box.querySelectorAll("tbody tr")].filter((r) => r.getBoundingClientRect().bottom <= b.bottom).length;
     });
-    assert.ok(rows >= 2, `two rows of the table show: ${rows}`);
+    assert.ok(rows >= 3, `three rows of the table show: ${rows}`);
+    const header = await page.locator(".top").boundingBox();
+    assert.ok(header.height < 70, `the header is one row: ${header.height} px`);
     await page.screenshot({ path: join(SHOTS, "42-large-text.png") });
     await page.reload();
     await page.waitForFunction(() => window.__damperlab && window.__damperlab.charts > 0);

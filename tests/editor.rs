@@ -919,6 +919,7 @@ impl Rig {
             grid: true,
             handles: !self.state.present,
             text_px: 12.8,
+            char_em: damperlab::draw::scene::labels::CHAR_EM,
             spring_weights: None,
         });
     }

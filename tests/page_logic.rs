@@ -8,6 +8,7 @@ use damperlab::doc::{Action, Animation, AppState, Edit, Source, Target, chart_pr
 use damperlab::draw::chart_data::{ChartGeometry, chart_data};
 use damperlab::draw::format::{sig, with_unit};
 use damperlab::draw::motion::{displacements, display_scale, largest_motion, model_bounds};
+use damperlab::draw::scene::labels::CHAR_EM;
 use damperlab::draw::scene::{self, Prim, SceneInput, Style};
 use damperlab::draw::view::{Bounds, ViewTransform};
 use damperlab::model::{Axis, C64, Model};
@@ -550,7 +551,7 @@ fn scene_of(
         grid: false,
         handles: false,
         text_px: 12.8,
-
+        char_em: CHAR_EM,
         spring_weights: None,
     };
     (scene::build(&input), view)
@@ -873,10 +874,15 @@ fn labels_never_overprint_and_the_fit_shows_everything() {
     for entry in damperlab::catalog::MODELS {
         let (file, model) = damperlab::catalog::load(entry.slug).unwrap();
         let probes = chart_probes(&model);
-        for (size, text_px) in [
-            ([390.0, 400.0], 12.8),
-            ([350.0, 300.0], 20.0),
-            ([800.0, 500.0], 12.8),
+        // The estimate's width, and a wide font's as the page measures it (DejaVu Sans at
+        // weight 600, where names placed for 0.6 em ran into one another).
+        for (size, text_px, char_em) in [
+            ([390.0, 400.0], 12.8, CHAR_EM),
+            ([350.0, 300.0], 20.0, CHAR_EM),
+            ([800.0, 500.0], 12.8, CHAR_EM),
+            ([390.0, 400.0], 12.8, 0.72),
+            ([350.0, 300.0], 20.0, 0.72),
+            ([800.0, 500.0], 20.0, 0.72),
         ] {
             let placeholder = ViewTransform {
                 scale: 1.0,
@@ -893,6 +899,7 @@ fn labels_never_overprint_and_the_fit_shows_everything() {
                 grid: false,
                 handles: false,
                 text_px,
+                char_em,
                 spring_weights: None,
             };
             let reach = damperlab::draw::motion::excursion(&file, &model, 1.0);
@@ -901,7 +908,7 @@ fn labels_never_overprint_and_the_fit_shows_everything() {
                 view: &view,
                 ..input
             });
-            let what = format!("{} at {size:?}, {text_px} px", entry.slug);
+            let what = format!("{} at {size:?}, {text_px} px, {char_em} em", entry.slug);
             // Inside the view, with the excursion: the model's outline grown by it is inside.
             let ink = scene::extent(&s).unwrap();
             assert!(
@@ -934,7 +941,7 @@ fn labels_never_overprint_and_the_fit_shows_everything() {
                         ) =>
                     {
                         Some((
-                            text_box(*at, text, *align, font_px(i.style, text_px)),
+                            text_box(*at, text, *align, font_px(i.style, text_px), char_em),
                             text.clone(),
                             i.style,
                         ))
@@ -994,6 +1001,7 @@ fn springs_are_drawn_by_their_strain_energy_and_hit_as_drawn() {
         grid: false,
         handles: false,
         text_px: 12.8,
+        char_em: CHAR_EM,
         spring_weights: Some(&weights),
     });
     for (k, w) in weights.iter().enumerate() {
@@ -1031,6 +1039,7 @@ fn springs_are_drawn_by_their_strain_energy_and_hit_as_drawn() {
             weight,
         }],
         text_px: 12.8,
+        char_em: CHAR_EM,
     };
     let beside = [50.0, scene::HIT_TOLERANCE + 2.0];
     assert_eq!(scene::hit(&line(None), beside, scene::HIT_TOLERANCE), None);
@@ -1251,10 +1260,12 @@ fn a_hidden_output_stays_hidden_while_its_body_is_dragged_and_edited() {
 }
 
 /// A model too dense for its names (the generated 500-body chain in a phone's view): the
-/// names that find no free place are left out rather than printed over each other.
+/// names that find no free place are left out rather than printed over each other, in a wide
+/// font (as Chromium draws them on Linux, where names placed for a narrower one ran together).
 #[wasm_bindgen_test(unsupported = test)]
 fn a_crowded_model_leaves_out_the_names_it_has_no_room_for() {
     use damperlab::draw::scene::labels::{font_px, text_box};
+    const WIDE_EM: f64 = 0.72;
     let file = damperlab::catalog::generated_chain(500, false);
     let model = Model::check(&file).unwrap();
     let probes = chart_probes(&model);
@@ -1274,6 +1285,7 @@ fn a_crowded_model_leaves_out_the_names_it_has_no_room_for() {
         grid: false,
         handles: false,
         text_px: 12.8,
+        char_em: WIDE_EM,
         spring_weights: None,
     };
     let view = scene::fit(&input, 20.0, 0.0);
@@ -1299,7 +1311,7 @@ fn a_crowded_model_leaves_out_the_names_it_has_no_room_for() {
     );
     let boxes: Vec<_> = shown
         .iter()
-        .map(|(t, at, a)| text_box(*at, t, *a, font_px(Style::BodyLabel, 12.8)))
+        .map(|(t, at, a)| text_box(*at, t, *a, font_px(Style::BodyLabel, 12.8), WIDE_EM))
         .collect();
     for (k, a) in boxes.iter().enumerate() {
         for b in &boxes[k + 1..] {

@@ -177,6 +177,19 @@ fn look(style: Style) -> Look {
 }
 
 /// The canvas's 2-D context.
+/// The average width (ems) of the characters labels are made of (names, digits, "%") in the
+/// font and weight the view draws body names with, as this browser renders it: the scene
+/// places its labels by it ([`crate::draw::scene::labels`]). `None` without a 2-D context.
+pub fn label_char_em(canvas: &HtmlCanvasElement) -> Option<f64> {
+    const SAMPLE: &str = "bm0123456789%";
+    let ctx = context(canvas).ok()?;
+    let weight = look(Style::BodyLabel).weight;
+    ctx.set_font(&format!("{weight} 100px system-ui, sans-serif"));
+    let width = ctx.measure_text(SAMPLE).ok()?.width();
+    let em = width / (100.0 * SAMPLE.chars().count() as f64);
+    (em.is_finite() && em > 0.2).then_some(em)
+}
+
 pub fn context(canvas: &HtmlCanvasElement) -> Result<CanvasRenderingContext2d, JsValue> {
     canvas
         .get_context("2d")?

@@ -27,6 +27,24 @@ pub fn DesignerPanel(props: &Props) -> Html {
         let state = state.clone();
         move |next: Designer| state.dispatch(Action::SetDesigner(next))
     };
+    // When the panel closes (its ×, Escape) with the focus in it, the focus goes back to the
+    // button that opens it, not to the page's start.
+    {
+        let was_open = use_mut_ref(|| d.open);
+        use_effect_with(d.open, move |&open| {
+            let closed = *was_open.borrow() && !open;
+            *was_open.borrow_mut() = open;
+            let document = web_sys::window().and_then(|w| w.document());
+            let lost = document.is_some_and(|doc| match (doc.active_element(), doc.body()) {
+                (None, _) => true,
+                (Some(active), Some(body)) => active == *AsRef::<web_sys::Element>::as_ref(&body),
+                (Some(_), None) => false,
+            });
+            if closed && lost {
+                super::focus_soon("#designer-open");
+            }
+        });
+    }
     if !d.open {
         let open = {
             let set = set.clone();
@@ -35,7 +53,9 @@ pub fn DesignerPanel(props: &Props) -> Html {
                 set(Designer {
                     open: true,
                     ..d.clone()
-                })
+                });
+                // The keyboard goes on inside the panel, at its first control.
+                super::focus_soon("#designer-body");
             })
         };
         return html! {

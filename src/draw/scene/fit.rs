@@ -11,7 +11,7 @@ use crate::draw::view::ViewTransform;
 /// The box around everything the scene draws of the model (px): bodies, links, loads, outputs
 /// and their labels, not the grid, the scale bar or the handles. `None` for an empty scene.
 pub fn extent(scene: &Scene) -> Option<Rect> {
-    let text_px = scene.text_px;
+    let (text_px, char_em) = (scene.text_px, scene.char_em);
     let mut r = [f64::INFINITY, f64::INFINITY, -f64::INFINITY, -f64::INFINITY];
     let mut grow = |b: Rect| {
         r[0] = r[0].min(b[0]);
@@ -52,9 +52,13 @@ pub fn extent(scene: &Scene) -> Option<Rect> {
                 grow([from[0], from[1], from[0], from[1]]);
                 grow([to[0], to[1], to[0], to[1]]);
             }
-            Prim::Text { at, text, align } => {
-                grow(text_box(*at, text, *align, font_px(item.style, text_px)))
-            }
+            Prim::Text { at, text, align } => grow(text_box(
+                *at,
+                text,
+                *align,
+                font_px(item.style, text_px),
+                char_em,
+            )),
         }
     }
     r[0].is_finite().then_some(r)

@@ -49,7 +49,7 @@ fn inside(p: [f64; 2], polygon: &[[f64; 2]]) -> bool {
 }
 
 /// Distance in px from `p` to an item's ink (0 inside a closed shape).
-fn distance(p: [f64; 2], item: &Item, text_px: f64) -> f64 {
+fn distance(p: [f64; 2], item: &Item, scene: &Scene) -> f64 {
     match &item.prim {
         Prim::Polygon(points) => {
             if inside(p, points) {
@@ -66,7 +66,13 @@ fn distance(p: [f64; 2], item: &Item, text_px: f64) -> f64 {
         Prim::Circle { centre, radius } => (norm(sub(p, *centre)) - radius).max(0.0),
         Prim::Arrow { from, to } => segment_distance(p, *from, *to),
         Prim::Text { at, text, align } => {
-            let r = text_box(*at, text, *align, font_px(item.style, text_px));
+            let r = text_box(
+                *at,
+                text,
+                *align,
+                font_px(item.style, scene.text_px),
+                scene.char_em,
+            );
             if p[0] >= r[0] - 2.0 && p[0] <= r[2] + 2.0 && p[1] >= r[1] && p[1] <= r[3] {
                 0.0
             } else {
@@ -88,7 +94,7 @@ pub fn hit(scene: &Scene, p: [f64; 2], tolerance: f64) -> Option<Target> {
     for (index, item) in scene.items.iter().enumerate() {
         let Some(target) = item.target else { continue };
         // A spring drawn thick by its strain energy is as thick to the pointer.
-        let d = (distance(p, item, scene.text_px) - 0.5 * item.extra_width()).max(0.0);
+        let d = (distance(p, item, scene) - 0.5 * item.extra_width()).max(0.0);
         if d > tolerance {
             continue;
         }
@@ -113,7 +119,7 @@ pub fn hit(scene: &Scene, p: [f64; 2], tolerance: f64) -> Option<Target> {
 pub fn hits_target(scene: &Scene, p: [f64; 2], tolerance: f64, target: Target) -> bool {
     scene.items.iter().any(|item| {
         item.target == Some(target)
-            && distance(p, item, scene.text_px) - 0.5 * item.extra_width() <= tolerance
+            && distance(p, item, scene) - 0.5 * item.extra_width() <= tolerance
     })
 }
 
@@ -126,7 +132,7 @@ pub fn hit_handle(scene: &Scene, p: [f64; 2], tolerance: f64) -> Option<Handle> 
         if matches!(item.prim, Prim::Polyline(_)) {
             continue;
         }
-        let d = distance(p, item, scene.text_px);
+        let d = distance(p, item, scene);
         if d <= tolerance && best.is_none_or(|(b, _)| d <= b) {
             best = Some((d, handle));
         }

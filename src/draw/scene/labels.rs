@@ -3,14 +3,20 @@
 //! names beside their point on the first free side (one that no spring, bushing or dashpot
 //! crosses, where there is one), stacked when several share one spot.
 //!
-//! The boxes are estimates (the scene is built without a canvas to measure text with): a
-//! character is at most [`CHAR_EM`] of the font's size wide, a line [`LINE_EM`] high.
+//! The boxes are estimates (the scene is built without a canvas to measure text with): each
+//! character as wide as the view measured its font's characters on average (the scene's
+//! `char_em`, else [`CHAR_EM`]), a line [`LINE_EM`] high, and room for the halo each side of
+//! the names and shares drawn with one.
 
 use super::{Align, Item, Prim, Scene, Style};
 
-/// Width of a character in ems (system-ui's widest lower-case and digits; capitals are wider,
-/// but names are mostly lower-case).
+/// Width of a character in ems where the view has not measured its font (the page measures
+/// it: a semibold system-ui is 0.56 em wide on average on some systems, 0.70 on others, and
+/// names drawn at 0.70 where 0.6 was assumed ran into one another).
 pub const CHAR_EM: f64 = 0.6;
+/// Room (px) each side of a body's name or a spring's share for its halo and a gap, so that
+/// two names side by side read as two.
+pub const HALO_PX: f64 = 3.0;
 /// Height of a line of text in ems.
 pub const LINE_EM: f64 = 1.25;
 
@@ -27,9 +33,10 @@ pub fn font_px(style: Style, text_px: f64) -> f64 {
     }
 }
 
-/// The box of `text` drawn at `at` (vertically centred there) with `align`, in a font of `px`.
-pub fn text_box(at: [f64; 2], text: &str, align: Align, px: f64) -> Rect {
-    let width = CHAR_EM * px * text.chars().count() as f64;
+/// The box of `text` drawn at `at` (vertically centred there) with `align`, in a font of `px`
+/// whose characters are `char_em` wide.
+pub fn text_box(at: [f64; 2], text: &str, align: Align, px: f64, char_em: f64) -> Rect {
+    let width = char_em * px * text.chars().count() as f64;
     let half = 0.5 * LINE_EM * px;
     let left = match align {
         Align::Centre => at[0] - 0.5 * width,
@@ -158,6 +165,7 @@ fn candidates(style: Style) -> &'static [(f64, f64, Align)] {
 /// first (the largest names), then loads, then outputs, each on the first free candidate, else
 /// stacked under its first choice.
 pub fn place(scene: &mut Scene, text_px: f64, size: [f64; 2]) {
+    let char_em = scene.char_em;
     // Every load and output symbol is an obstacle, a label's own marker too: it sits beside
     // its marker, not on it.
     // So is the scale bar in its corner, with its length: a bushing's share beside it was
@@ -167,7 +175,7 @@ pub fn place(scene: &mut Scene, text_px: f64, size: [f64; 2]) {
         .iter()
         .filter(|item| matches!(item.style, Style::Load | Style::Output | Style::ScaleBar))
         .filter_map(|item| match &item.prim {
-            Prim::Text { at, text, align } => Some(text_box(*at, text, *align, text_px)),
+            Prim::Text { at, text, align } => Some(text_box(*at, text, *align, text_px, char_em)),
             prim => ink_box(prim),
         })
         .collect();
@@ -191,7 +199,7 @@ pub fn place(scene: &mut Scene, text_px: f64, size: [f64; 2]) {
                 .iter_mut()
                 .filter(|it| it.style == style && it.selected == selected)
             {
-                place_one(item, text_px, size, &mut taken, &strokes);
+                place_one(item, (text_px, char_em), size, &mut taken, &strokes);
             }
         }
     }
@@ -199,7 +207,7 @@ pub fn place(scene: &mut Scene, text_px: f64, size: [f64; 2]) {
 
 fn place_one(
     item: &mut Item,
-    text_px: f64,
+    (text_px, char_em): (f64, f64),
     size: [f64; 2],
     taken: &mut Vec<Rect>,
     strokes: &[Stroke],
@@ -213,20 +221,51 @@ fn place_one(
     let anchor = *at;
     let options = candidates(style);
     let spot = |(dx, dy, a): (f64, f64, Align)| ([anchor[0] + dx * px, anchor[1] + dy * px], a);
+    // Names and shares are drawn with a halo: their boxes keep room for it.
+    let pad = if matches!(style, Style::BodyLabel | Style::ShareLabel) {
+        HALO_PX
+    } else {
+        0.0
+    };
+    let boxed = |p: [f64; 2], a: Align| {
+        let r = text_box(p, text, a, px, char_em);
+        [r[0] - pad, r[1], r[2] + pad, r[3]]
+    };
     let free = |p: [f64; 2], a: Align| {
-        let r = text_box(p, text, a, px);
+        let r = boxed(p, a);
         (!taken.iter().any(|t| overlaps(t, &r))).then_some(r)
     };
     let inside = |r: &Rect| r[0] >= 0.0 && r[1] >= 0.0 && r[2] <= size[0] && r[3] <= size[1];
     // A body's name stays inside its outline, whatever crosses it; a point's label prefers a
     // side no spring's stroke crosses.
     let clear = |r: &Rect| style == Style::BodyLabel || !strokes.iter().any(|s| s.crosses(r));
-    // The first free side inside the view and off the strokes, else inside the view, else the
-    // first free side.
+    // A side that leaves the view at its left or right edge, moved along into the view (at
+    // a phone's width with large text a spring's share beside the view's edge was cut).
+    let into_view = |p: [f64; 2], a: Align| {
+        let r = boxed(p, a);
+        let dx = if r[0] < 0.0 {
+            -r[0]
+        } else if r[2] > size[0] {
+            size[0] - r[2]
+        } else {
+            0.0
+        };
+        [p[0] + dx, p[1]]
+    };
+    // The first free side inside the view and off the strokes, else inside the view, else
+    // one moved into the view, else the first free side.
     let mut chosen = None;
-    for (within, off_strokes) in [(true, true), (true, false), (false, false)] {
+    for (within, off_strokes, moved) in [
+        (true, true, false),
+        (true, false, false),
+        (true, false, true),
+        (false, false, false),
+    ] {
         for &option in options {
-            let (p, a) = spot(option);
+            let (mut p, a) = spot(option);
+            if moved {
+                p = into_view(p, a);
+            }
             if let Some(r) =
                 free(p, a).filter(|r| (!within || inside(r)) && (!off_strokes || clear(r)))
             {
@@ -238,13 +277,14 @@ fn place_one(
             break;
         }
     }
-    // Every side taken (several labels at one spot): stack under the first choice. (A body's
-    // name stays at its centre: it is inside its outline, and drawn with a halo.)
+    // Every side taken (several labels at one spot): stack under the first choice, moved into
+    // the view. (A body's name stays at its centre: it is inside its outline, and drawn with a
+    // halo.)
     if chosen.is_none() && style != Style::BodyLabel {
         let (p0, a0) = spot(options[0]);
         let step = LINE_EM * px;
         for k in 1..=12 {
-            let p = [p0[0], p0[1] + k as f64 * step];
+            let p = into_view([p0[0], p0[1] + k as f64 * step], a0);
             if let Some(r) = free(p, a0) {
                 chosen = Some((p, a0, r));
                 break;
@@ -259,7 +299,7 @@ fn place_one(
     let Some((p, a, r)) = chosen.or_else(|| {
         keep.then(|| {
             let (p, a) = spot(options[0]);
-            (p, a, text_box(p, text, a, px))
+            (p, a, boxed(p, a))
         })
     }) else {
         text.clear();
@@ -317,6 +357,7 @@ mod tests {
         let mut scene = Scene {
             items: vec![coil, marker.clone(), label(100.0)],
             text_px: 12.0,
+            char_em: CHAR_EM,
         };
         place(&mut scene, 12.0, [400.0, 300.0]);
         let Prim::Text { at, align, .. } = &scene.items[2].prim else {
@@ -328,6 +369,7 @@ mod tests {
         let mut scene = Scene {
             items: vec![marker, label(100.0)],
             text_px: 12.0,
+            char_em: CHAR_EM,
         };
         place(&mut scene, 12.0, [400.0, 300.0]);
         let Prim::Text { at, align, .. } = &scene.items[1].prim else {
@@ -368,16 +410,17 @@ mod tests {
         let mut scene = Scene {
             items: vec![bar, length.clone(), share],
             text_px: 12.0,
+            char_em: CHAR_EM,
         };
         place(&mut scene, 12.0, [400.0, 300.0]);
         let Prim::Text { at, text, align } = &scene.items[2].prim else {
             unreachable!()
         };
-        let placed = text_box(*at, text, *align, font_px(Style::ShareLabel, 12.0));
+        let placed = text_box(*at, text, *align, font_px(Style::ShareLabel, 12.0), CHAR_EM);
         let Prim::Text { at, text, align } = &length.prim else {
             unreachable!()
         };
-        let bar_text = text_box(*at, text, *align, 12.0);
+        let bar_text = text_box(*at, text, *align, 12.0, CHAR_EM);
         assert!(
             !overlaps(&placed, &bar_text),
             "{placed:?} over {bar_text:?}"
@@ -390,11 +433,14 @@ mod tests {
 
     #[test]
     fn boxes_by_alignment() {
-        let r = text_box([100.0, 50.0], "abcde", Align::Left, 10.0);
+        let r = text_box([100.0, 50.0], "abcde", Align::Left, 10.0, CHAR_EM);
         assert_eq!(r, [100.0, 50.0 - 6.25, 130.0, 50.0 + 6.25]);
-        let r = text_box([100.0, 50.0], "abcde", Align::Right, 10.0);
+        let r = text_box([100.0, 50.0], "abcde", Align::Right, 10.0, CHAR_EM);
         assert_eq!(r[2], 100.0);
-        let r = text_box([100.0, 50.0], "abcde", Align::Centre, 10.0);
+        let r = text_box([100.0, 50.0], "abcde", Align::Centre, 10.0, CHAR_EM);
         assert_eq!((r[0], r[2]), (85.0, 115.0));
+        // A wider font, wider boxes.
+        let r = text_box([100.0, 50.0], "abcde", Align::Left, 10.0, 0.7);
+        assert_eq!(r[2], 135.0);
     }
 }

@@ -87,11 +87,23 @@ pub struct Item {
     pub weight: Option<f64>,
 }
 
-#[derive(Clone, Debug, Default, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct Scene {
     pub items: Vec<Item>,
     /// The size of ordinary text (px) that the labels were placed for.
     pub text_px: f64,
+    /// The width of the labels' characters (ems) they were placed for.
+    pub char_em: f64,
+}
+
+impl Default for Scene {
+    fn default() -> Scene {
+        Scene {
+            items: Vec::new(),
+            text_px: 0.0,
+            char_em: labels::CHAR_EM,
+        }
+    }
 }
 
 /// What to draw.
@@ -111,6 +123,9 @@ pub struct SceneInput<'a> {
     pub handles: bool,
     /// The size of the view's text (px): the page's, larger with "large text".
     pub text_px: f64,
+    /// The width of a label's character (ems) in the font the view draws them with
+    /// ([`labels::CHAR_EM`] where it has not been measured).
+    pub char_em: f64,
     /// Each spring's share of the selected mode's strain energy (0 to 1, in model order),
     /// drawn as line weight with a percentage beside the larger ones; `None`: plain springs.
     pub spring_weights: Option<&'a [f64]>,
@@ -184,6 +199,7 @@ pub fn build(input: &SceneInput) -> Scene {
     let mut s = Scene {
         items: Vec::new(),
         text_px: input.text_px,
+        char_em: input.char_em,
     };
     if input.grid {
         grid(input, &mut s);

@@ -59,6 +59,9 @@ fn schedule(
     *handle.borrow_mut() = Some(frame);
 }
 
+/// A selection this soon (ms) after a finger touched the model view was made by that finger.
+const TAP_CHOOSES_MS: f64 = 1000.0;
+
 /// A pointer event as the state machine reads it (CSS px of the canvas).
 fn pointer(e: &PointerEvent) -> Pointer {
     let kind = PointerKind::parse(&e.pointer_type());
@@ -172,19 +175,24 @@ pub fn ModelView(props: &Props) -> Html {
         });
     }
 
-    // A part chosen by a click or a tap has its numbers come into view (on a phone they sit
-    // under the model). Not one chosen by starting to drag it: scrolling the page under a
-    // finger that is dragging moves the part by the scroll (0.9 m on a phone), and after the
-    // drag the student is looking at the model, not at its numbers. Nor one a tool has just
-    // added: on a phone that scrolled what was just drawn off the screen, while the student
-    // goes on building (the next bushing, the next spring) on the model.
+    // A part chosen by a click (or from the list of parts) has its numbers come into view.
+    // Not one chosen by starting to drag it: scrolling the page under a finger that is
+    // dragging moves the part by the scroll (0.9 m on a phone), and after the drag the student
+    // is looking at the model, not at its numbers. Nor one tapped with a finger on the model:
+    // on a phone the numbers sit under the model, and a finger drags only the part it has
+    // tapped, so that scroll took the part just chosen off the screen before it could be
+    // dragged. Nor one a tool has just added: on a phone that scrolled what was just drawn off
+    // the screen, while the student goes on building (the next bushing, the next spring).
+    let touched_at = use_mut_ref(|| f64::NEG_INFINITY);
     {
         let (inspector_ref, interaction) = (inspector_ref.clone(), interaction.clone());
         let choosing = state.tool == Tool::Select;
+        let touched_at = touched_at.clone();
         use_effect_with(state.selection, move |selection| {
             if selection.is_some()
                 && choosing
                 && !interaction.borrow().busy()
+                && telemetry::now() - *touched_at.borrow() > TAP_CHOOSES_MS
                 && let Some(el) = inspector_ref.cast::<web_sys::Element>()
                 && let Some(h) = web_sys::window()
                     .and_then(|w| w.inner_height().ok())
@@ -363,15 +371,19 @@ pub fn ModelView(props: &Props) -> Html {
 
     // Pointer input: the state machine decides, the painter shows at once.
     let handler = |method: fn(&mut Interaction, Pointer, &Context) -> Vec<Out>| {
-        let (state, painter, interaction, latest, coords_ref) = (
+        let (state, painter, interaction, latest, coords_ref, touched_at) = (
             state.clone(),
             painter.clone(),
             interaction.clone(),
             latest.clone(),
             coords_ref.clone(),
+            touched_at.clone(),
         );
         Callback::from(move |e: PointerEvent| {
             let ptr = pointer(&e);
+            if ptr.kind == PointerKind::Touch {
+                *touched_at.borrow_mut() = telemetry::now();
+            }
             if e.type_() == "pointerdown" && ptr.primary {
                 if let Some(t) = e.target_dyn_into::<web_sys::Element>() {
                     let _ = t.set_pointer_capture(e.pointer_id());

@@ -59,6 +59,8 @@ pub struct Painter {
     pub looping: bool,
     /// A paint asked for by [`Painter::request`], at the next frame.
     pending: Option<AnimationFrame>,
+    /// The labels' character width (ems), once measured on the canvas.
+    char_em: Option<f64>,
 }
 
 impl Painter {
@@ -89,7 +91,25 @@ impl Painter {
             weights: None,
             looping: false,
             pending: None,
+            char_em: None,
         }
+    }
+
+    /// The width of the labels' characters (ems) in the font the canvas draws them with,
+    /// measured once; the estimate until there is a canvas.
+    fn char_em(&mut self) -> f64 {
+        if let Some(em) = self.char_em {
+            return em;
+        }
+        let Some(em) = self
+            .canvas
+            .as_ref()
+            .and_then(crate::draw::canvas::label_char_em)
+        else {
+            return crate::draw::scene::labels::CHAR_EM;
+        };
+        self.char_em = Some(em);
+        em
     }
 
     /// Paints at the next animation frame, once however often this is asked before then (the
@@ -128,6 +148,7 @@ impl Painter {
             scale: 1.0,
             origin: [0.0, 0.0],
         };
+        let char_em = self.char_em();
         let input = SceneInput {
             file: &self.file,
             model: &self.model,
@@ -139,6 +160,7 @@ impl Painter {
             grid: false,
             handles: false,
             text_px: self.legibility.text_px,
+            char_em,
             spring_weights: None,
         };
         let view = scene::fit(&input, FIT_MARGIN, key.1);
@@ -180,6 +202,7 @@ impl Painter {
             )),
             _ => None,
         };
+        let char_em = self.char_em();
         let input = SceneInput {
             file: &self.file,
             model: &self.model,
@@ -191,6 +214,7 @@ impl Painter {
             grid: self.editable,
             handles: self.editable,
             text_px: self.legibility.text_px,
+            char_em,
             spring_weights: self.weights.as_deref(),
         };
         self.scene = scene::build(&input);
