@@ -41,7 +41,6 @@
 use nalgebra::{DMatrix, DVector};
 
 use super::assemble::{Assembly, Excitation};
-use super::capacitance::{LANES, Systems};
 use super::modes::Modes;
 use super::statespace::DashpotModes;
 use crate::model::C64;
@@ -390,54 +389,47 @@ impl<'a> Harmonic<'a> {
         true
     }
 
-    /// The systems for `(I + iωG V D⁻¹ Vᵀ)⁻¹ iωG t` of the Woodbury correction at the
-    /// frequencies `omega` (one per lane of `small`, each > 0), given `s_ab = (V D⁻¹ Vᵀ)_ab`
-    /// (a ≤ b) through `s(k)`, k the pair's index (see [`pair`]), and `t = V D⁻¹ p` through
-    /// `t(a)`, lane by lane, into `small`, to be solved there.
+    /// `(I + iωG V D⁻¹ Vᵀ)⁻¹ iωG t` for the Woodbury correction, given `s_ab = (V D⁻¹ Vᵀ)_ab`
+    /// (a ≤ b) through `s(a, b, k)`, k the pair's index (see [`pair`]), and `t = V D⁻¹ p`,
+    /// into `small.rhs`. `false` if the small system is singular.
     ///
     /// It is solved as `((iωG)⁻¹ + S) y = t`, each row divided by iωg_a: S is symmetric, so
     /// each pair is read once, and nothing is scaled. The row sizes are those of the rows
     /// `I + iωG S` divided by |ωg_a| (each row's terms `1` and `iωg s`), so the scaled rows
     /// that choose the pivots and judge singularity are the same up to a unit factor.
-    fn woodbury_core<const L: usize>(
+    fn woodbury_core(
         &self,
-        omega: [f64; L],
-        s: impl Fn(usize) -> [C64; L],
-        t: impl Fn(usize) -> [C64; L],
-        small: &mut Systems<L>,
-    ) {
+        omega: f64,
+        s: impl Fn(usize, usize, usize) -> C64,
+        t: impl Fn(usize) -> C64,
+        small: &mut SmallSystem,
+    ) -> bool {
         let r = self.g.len();
+        let SmallSystem { system, rhs, size } = small;
         for a in 0..r {
-            let t = t(a);
-            for (lane, &omega) in omega.iter().enumerate() {
-                // 1/(iωg) = −i/(ωg); the row's term "1", divided by ωg.
-                let inv = 1.0 / (omega * self.g[a]);
-                *small.size_mut(lane, a) = inv.abs();
-                small.set_rhs(lane, a, t[lane]);
-                small.set(lane, a, a, C64::new(0.0, -inv));
-            }
+            // 1/(iωg) = −i/(ωg); the row's term "1", divided by ωg.
+            let inv = 1.0 / (omega * self.g[a]);
+            size[a] = inv.abs();
+            rhs[a] = t(a);
+            system[a * r + a] = C64::new(0.0, -inv);
         }
         let mut pair = 0;
         for a in 0..r {
             for b in a..r {
-                let e = s(pair);
+                let e = s(a, b, pair);
                 pair += 1;
-                for (lane, &e) in e.iter().enumerate() {
-                    let big = larger(e.re.abs(), e.im.abs());
-                    for row in [a, b] {
-                        let size = small.size_mut(lane, row);
-                        *size = larger(*size, big);
-                    }
-                    if a == b {
-                        let diagonal = small.get(lane, a, a) + e;
-                        small.set(lane, a, a, diagonal);
-                    } else {
-                        small.set(lane, a, b, e);
-                        small.set(lane, b, a, e);
-                    }
+                let big = larger(e.re.abs(), e.im.abs());
+                size[a] = larger(size[a], big);
+                size[b] = larger(size[b], big);
+                if a == b {
+                    system[a * r + a] += e;
+                } else {
+                    system[a * r + b] = e;
+                    system[b * r + a] = e;
                 }
             }
         }
+        solve_small(system, rhs, size, r)
     }
 
     /// Solves the modal equations at ω for modal forces `p` into `q`: the decoupled part, then
@@ -461,34 +453,17 @@ impl<'a> Harmonic<'a> {
             return true;
         }
         let v = &self.v;
-        let pairs: Vec<(usize, usize)> = (0..self.g.len())
-            .flat_map(|a| (a..self.g.len()).map(move |b| (a, b)))
-            .collect();
-        // In lane 0 of the sweep's systems (one set of them in the page's code), the others
-        // left empty.
-        let s = |k: usize| {
-            let (a, b) = pairs[k];
-            let e: C64 = (0..n).map(|i| inv_z[i] * (v[(a, i)] * v[(b, i)])).sum();
-            std::array::from_fn(|l| if l == 0 { e } else { C64::new(0.0, 0.0) })
+        let s = |a: usize, b: usize, _: usize| -> C64 {
+            (0..n).map(|i| inv_z[i] * (v[(a, i)] * v[(b, i)])).sum()
         };
-        let t = |a: usize| {
-            let e: C64 = (0..n).map(|i| q[i] * v[(a, i)]).sum();
-            std::array::from_fn(|l| if l == 0 { e } else { C64::new(0.0, 0.0) })
-        };
-        let mut small = Systems::<LANES>::new(self.g.len());
-        self.woodbury_core(
-            std::array::from_fn(|l| if l == 0 { omega } else { 1.0 }),
-            s,
-            t,
-            &mut small,
-        );
-        if !small.solve(std::array::from_fn(|l| l == 0))[0] {
+        let t = |a: usize| -> C64 { (0..n).map(|i| q[i] * v[(a, i)]).sum() };
+        let mut small = SmallSystem::new(self.g.len());
+        if !self.woodbury_core(omega, s, t, &mut small) {
             return false;
         }
+        let y = &small.rhs;
         for i in 0..n {
-            let vty: C64 = (0..self.g.len())
-                .map(|a| small.solution(0, a) * v[(a, i)])
-                .sum();
+            let vty: C64 = (0..self.g.len()).map(|a| y[a] * v[(a, i)]).sum();
             q[i] -= inv_z[i] * vty;
         }
         true
@@ -935,44 +910,25 @@ impl<'a> Harmonic<'a> {
         product(&mut b.tt, &b.qt, v_t);
         b.ywt.fill(0.0);
         let (ss, ts) = (b.st.as_slice(), b.tt.as_slice());
-        let r = self.g.len();
-        // LANES frequencies at a time, one per lane of the small systems.
-        // The lanes beyond the block's last frequency, and those at ω = 0 or solved whole,
-        // are filled (at a stand-in ω = 1) but not solved.
-        for first in (0..cols.len()).step_by(LANES) {
-            let mut active = [false; LANES];
-            let mut omega = [1.0; LANES];
-            for lane in 0..LANES {
-                let col = cols.start + first + lane;
-                if col < cols.end && omegas[col] != 0.0 && !direct[col] {
-                    (active[lane], omega[lane]) = (true, omegas[col]);
-                }
+        for (k, col) in cols.clone().enumerate() {
+            let omega = omegas[col];
+            if omega == 0.0 || direct[col] {
+                continue;
             }
-            // Column `column` of Sᵀ or Tᵀ at each lane's frequency (the last one for the lanes
-            // beyond it).
-            let lanes = |m: &[f64], column: usize| -> [C64; LANES] {
-                std::array::from_fn(|l| {
-                    let at = column * 2 * block + (first + l).min(cols.len() - 1);
-                    C64::new(m[at], m[at + block])
-                })
+            let s = |_: usize, _: usize, pair: usize| {
+                let at = pair * 2 * block + k;
+                C64::new(ss[at], ss[at + block])
             };
-            let s = |pair: usize| lanes(ss, pair);
-            let t = |a: usize| lanes(ts, a);
-            self.woodbury_core(omega, s, t, &mut b.small);
-            let solved = b.small.solve(active);
-            let ys = b.ywt.as_mut_slice();
-            for lane in (0..LANES).filter(|&l| active[l]) {
-                let (k, col) = (first + lane, cols.start + first + lane);
-                if solved[lane] {
-                    for a in 0..r {
-                        let y = b.small.solution(lane, a);
-                        ys[a * 2 * block + k] = y.re;
-                        ys[a * 2 * block + block + k] = y.im;
-                    }
-                } else {
-                    // A singular capacitance matrix: that frequency is solved whole.
-                    direct[col] = true;
+            let t = |a: usize| C64::new(ts[a * 2 * block + k], ts[a * 2 * block + block + k]);
+            if self.woodbury_core(omega, s, t, &mut b.small) {
+                let ys = b.ywt.as_mut_slice();
+                for (a, y) in b.small.rhs.iter().enumerate() {
+                    ys[a * 2 * block + k] = y.re;
+                    ys[a * 2 * block + block + k] = y.im;
                 }
+            } else {
+                // A singular capacitance matrix: that frequency is solved whole.
+                direct[col] = true;
             }
         }
         product(&mut b.wt, &b.ywt, &self.v);
@@ -1048,7 +1004,7 @@ struct Block {
     tt: DMatrix<f64>,
     ywt: DMatrix<f64>,
     wt: DMatrix<f64>,
-    small: Systems<LANES>,
+    small: SmallSystem,
 }
 
 impl Block {
@@ -1063,7 +1019,25 @@ impl Block {
             tt: DMatrix::zeros(d, r),
             ywt: DMatrix::zeros(d, r),
             wt: DMatrix::zeros(d, n),
-            small: Systems::new(r),
+            small: SmallSystem::new(r),
+        }
+    }
+}
+
+/// The r × r capacitance system of the Woodbury correction and its right-hand side (the
+/// solution, after a solve), reused from one frequency to the next.
+struct SmallSystem {
+    system: Vec<C64>,
+    rhs: Vec<C64>,
+    size: Vec<f64>,
+}
+
+impl SmallSystem {
+    fn new(r: usize) -> SmallSystem {
+        SmallSystem {
+            system: vec![C64::new(0.0, 0.0); r * r],
+            rhs: vec![C64::new(0.0, 0.0); r],
+            size: vec![1.0; r],
         }
     }
 }
@@ -1162,6 +1136,85 @@ fn within(z: C64, bound: f64) -> bool {
     }
 }
 
+/// `row −= f · pivot`, entry by entry.
+/// The row from `k` on whose entry in column `k` of the row-major r × r `m` is largest in
+/// modulus, and that entry's squared modulus: the partial pivot of elimination step k.
+pub(super) fn pivot_row(m: &[C64], r: usize, k: usize) -> (usize, f64) {
+    let (mut p, mut best) = (k, m[k * r + k].norm_sqr());
+    for i in k + 1..r {
+        let v = m[i * r + k].norm_sqr();
+        if v > best {
+            (p, best) = (i, v);
+        }
+    }
+    (p, best)
+}
+
+#[cfg(not(all(target_arch = "wasm32", target_feature = "simd128")))]
+pub(super) fn sub_scaled(row: &mut [C64], pivot: &[C64], f: C64) {
+    for (x, &u) in row.iter_mut().zip(pivot) {
+        *x -= f * u;
+    }
+}
+
+#[cfg(all(target_arch = "wasm32", target_feature = "simd128"))]
+pub(super) use super::simd::sub_scaled;
+
+/// Solves the r × r complex system `m x = b` (row-major `m`; `b` becomes `x`) by Gaussian
+/// elimination with partial pivoting, each row i first divided by `row_size[i]`, the size of
+/// the terms it was summed from (the rows of dashpots of 1e-3 and 1e12 N·s/m differ by as
+/// much, and a row that cancels to nothing must not be scaled back up). `false` when it is
+/// singular: a pivot at most 1e-14 of its scaled row. The Woodbury systems are small (one row
+/// per dashpot component) and solved at every frequency, so this stays off nalgebra's generic
+/// LU, which is several times slower in the page's size-optimised build.
+fn solve_small(m: &mut [C64], b: &mut [C64], row_size: &[f64], r: usize) -> bool {
+    for i in 0..r {
+        let size = row_size[i];
+        if !(size > 0.0 && size.is_finite()) {
+            return false;
+        }
+        let inv = 1.0 / size;
+        m[i * r..(i + 1) * r].iter_mut().for_each(|c| *c *= inv);
+        b[i] *= inv;
+    }
+    // Pivots are compared by squared modulus (the rows are scaled to at most about 1, so the
+    // squares neither overflow nor, above the singularity threshold, underflow).
+    for k in 0..r {
+        let (p, best) = pivot_row(m, r, k);
+        if best <= 1e-28 || best == 0.0 {
+            return false;
+        }
+        if p != k {
+            for j in 0..r {
+                m.swap(k * r + j, p * r + j);
+            }
+            b.swap(k, p);
+        }
+        let inv = m[k * r + k].inv();
+        let (above, below) = m.split_at_mut((k + 1) * r);
+        let pivot = &above[k * r + k + 1..];
+        for i in k + 1..r {
+            let row = &mut below[(i - k - 1) * r..(i - k) * r];
+            let f = row[k] * inv;
+            if f == C64::new(0.0, 0.0) {
+                continue;
+            }
+            // Column k is left as it is: nothing reads it again.
+            sub_scaled(&mut row[k + 1..], pivot, f);
+            let bk = b[k];
+            b[i] -= f * bk;
+        }
+    }
+    for k in (0..r).rev() {
+        let mut sum = b[k];
+        for j in k + 1..r {
+            sum -= m[k * r + j] * b[j];
+        }
+        b[k] = sum / m[k * r + k];
+    }
+    true
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -1250,5 +1303,57 @@ mod tests {
                 );
             }
         }
+    }
+
+    #[test]
+    fn small_solve_matches_nalgebra() {
+        let r = 5;
+        let m: Vec<C64> = (0..r * r)
+            .map(|k| {
+                C64::new(
+                    ((k * 7) % 5) as f64 - 2.0 + if k % (r + 1) == 0 { 4.0 } else { 0.0 },
+                    ((k * 3) % 4) as f64 - 1.5,
+                )
+            })
+            .collect();
+        let b: Vec<C64> = (0..r).map(|k| C64::new(k as f64, 1.0 - k as f64)).collect();
+        let reference = DMatrix::from_row_slice(r, r, &m)
+            .lu()
+            .solve(&DVector::from_column_slice(&b))
+            .unwrap();
+        let (mut mm, mut x) = (m.clone(), b.clone());
+        let size: Vec<f64> = (0..r)
+            .map(|i| {
+                m[i * r..(i + 1) * r]
+                    .iter()
+                    .fold(0.0f64, |a, c| a.max(c.norm()))
+            })
+            .collect();
+        assert!(solve_small(&mut mm, &mut x, &size, r));
+        for (a, b) in x.iter().zip(reference.iter()) {
+            assert!((a - b).norm() < 1e-12, "{a} vs {b}");
+        }
+        let mut singular = vec![
+            C64::new(1.0, 0.0),
+            C64::new(2.0, 0.0),
+            C64::new(2.0, 0.0),
+            C64::new(4.0, 0.0),
+        ];
+        assert!(!solve_small(
+            &mut singular,
+            &mut [C64::new(1.0, 0.0), C64::new(1.0, 0.0)],
+            &[2.0, 4.0],
+            2
+        ));
+        // Rows of very different sizes are not singular.
+        let mut graded = vec![
+            C64::new(1e12, 0.0),
+            C64::new(2e12, 0.0),
+            C64::new(1e-3, 0.0),
+            C64::new(-1e-3, 0.0),
+        ];
+        let mut rhs = [C64::new(3e12, 0.0), C64::new(0.0, 0.0)];
+        assert!(solve_small(&mut graded, &mut rhs, &[2e12, 1e-3], 2));
+        assert!((rhs[0] - 1.0).norm() < 1e-12 && (rhs[1] - 1.0).norm() < 1e-12);
     }
 }

@@ -27,6 +27,7 @@
 
 use nalgebra::{Complex, DMatrix};
 
+use super::harmonic::{pivot_row, sub_scaled};
 use crate::model::C64;
 
 /// Iterations before the QR iteration takes over.
@@ -331,30 +332,6 @@ pub fn eigenvalues(f: &Factored) -> Option<Vec<Complex<f64>>> {
     }
     Some(z)
 }
-
-/// The row from `k` on whose entry in column `k` of the row-major r × r `m` is largest in
-/// modulus, and that entry's squared modulus: the partial pivot of elimination step k.
-fn pivot_row(m: &[C64], r: usize, k: usize) -> (usize, f64) {
-    let (mut p, mut best) = (k, m[k * r + k].norm_sqr());
-    for i in k + 1..r {
-        let v = m[i * r + k].norm_sqr();
-        if v > best {
-            (p, best) = (i, v);
-        }
-    }
-    (p, best)
-}
-
-/// `row −= f · pivot`, entry by entry.
-#[cfg(not(all(target_arch = "wasm32", target_feature = "simd128")))]
-fn sub_scaled(row: &mut [C64], pivot: &[C64], f: C64) {
-    for (x, &u) in row.iter_mut().zip(pivot) {
-        *x -= f * u;
-    }
-}
-
-#[cfg(all(target_arch = "wasm32", target_feature = "simd128"))]
-use super::simd::sub_scaled;
 
 #[cfg(test)]
 mod tests {

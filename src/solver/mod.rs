@@ -13,7 +13,6 @@
 pub mod assemble;
 #[cfg(not(target_arch = "wasm32"))]
 mod avx;
-mod capacitance;
 pub mod damper;
 pub mod effect;
 pub mod energy;

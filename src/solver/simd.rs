@@ -1,10 +1,9 @@
 //! The page's hottest loops with WebAssembly SIMD, two `f64` per instruction: the sweep's
 //! dense product `C = A B`, its modal receptances `1/z` over a block of frequencies and the
 //! modal coordinates `q = (p₀ + p₂ω²)/z` from them, the Woodbury correction `q −= z w` and
-//! the row updates of its small complex solves (two frequencies' systems at a time, and the
-//! low-rank poles' one at a time); and for the modes ([`super::symeig`]) the column kernels of
-//! the Householder reduction and the plane rotation of two columns that the QL iteration
-//! applies some n² times.
+//! the row updates of its small complex solves; and for the modes ([`super::symeig`]) the
+//! column kernels of the Householder reduction and the plane rotation of two columns that the
+//! QL iteration applies some n² times.
 //!
 //! The page is optimised for size, where the compiler vectorises nothing and nalgebra's
 //! product runs matrixmultiply's portable 4 × 4 kernel one number at a time; with dashpots
@@ -324,46 +323,6 @@ pub fn sub_products(q: (&mut [f64], &mut [f64]), z: (&[f64], &[f64]), w: (&[f64]
         let (zr, zi, wr, wi) = (z.0[k], z.1[k], w.0[k], w.1[k]);
         q.0[k] -= zr * wr - zi * wi;
         q.1[k] -= zr * wi + zi * wr;
-    }
-}
-
-/// `row −= f · pivot` over rows of two lanes (the capacitance systems of
-/// [`super::capacitance`]), real and imaginary parts apart, `f` one factor per lane: to the bit
-/// the scalar product `(f.re u.re − f.im u.im, f.re u.im + f.im u.re)`.
-pub fn sub_scaled_lanes(
-    row: (&mut [f64], &mut [f64]),
-    pivot: (&[f64], &[f64]),
-    f: (&[f64], &[f64]),
-) {
-    let n = row.0.len();
-    assert!(
-        n.is_multiple_of(2) && row.1.len() == n && pivot.0.len() == n && pivot.1.len() == n,
-        "rows of whole pairs of lanes"
-    );
-    assert!(f.0.len() == 2 && f.1.len() == 2, "one factor per lane");
-    // SAFETY: f.0 and f.1 hold two f64 each; unaligned.
-    let (fr, fi) = unsafe {
-        (
-            v128_load(f.0.as_ptr().cast()),
-            v128_load(f.1.as_ptr().cast()),
-        )
-    };
-    for p in 0..n / 2 {
-        // SAFETY: entries 2p and 2p + 1 exist in all four (p < n / 2); unaligned.
-        unsafe {
-            let (ur, ui) = (
-                v128_load(pivot.0.as_ptr().add(2 * p).cast()),
-                v128_load(pivot.1.as_ptr().add(2 * p).cast()),
-            );
-            let (xr, xi) = (
-                row.0.as_mut_ptr().add(2 * p).cast(),
-                row.1.as_mut_ptr().add(2 * p).cast(),
-            );
-            let re = f64x2_sub(f64x2_mul(fr, ur), f64x2_mul(fi, ui));
-            let im = f64x2_add(f64x2_mul(fr, ui), f64x2_mul(fi, ur));
-            v128_store(xr, f64x2_sub(v128_load(xr), re));
-            v128_store(xi, f64x2_sub(v128_load(xi), im));
-        }
     }
 }
 
