@@ -309,3 +309,36 @@ fn figures_against_a_baseline_speak_of_the_baseline_not_of_a_damper() {
     assert!(!no_band_text(true).contains("damper"));
     assert!(no_band_text(false).contains("the damper does not halve"));
 }
+
+/// A motor's speed typed as a bare number is read in Hz; where that lies outside the chart's
+/// range but the same number in rpm lies inside, the warning says how to type it in rpm.
+#[wasm_bindgen_test(unsupported = test)]
+fn a_bare_speed_outside_the_range_suggests_rpm() {
+    let (file, model, a) = open("paper-block");
+    let at = |target| {
+        plan(
+            &Designer {
+                target,
+                ..designer()
+            },
+            &file,
+            &model,
+            &a,
+            5.0,
+        )
+        .unwrap()
+        .warnings
+        .join(" ")
+    };
+    let speed = parse_speed("420").unwrap();
+    assert_eq!(speed, 420.0);
+    let w = at(DesignTarget::Speed(speed));
+    assert!(w.contains("lies outside the chart's range"), "{w}");
+    assert!(w.contains("For 420 rpm, type “420 rpm”."), "{w}");
+    // 420 rpm is 7 Hz, inside: no warning at all.
+    let w = at(DesignTarget::Speed(parse_speed("420 rpm").unwrap()));
+    assert!(!w.contains("outside"), "{w}");
+    // Far above the range in rpm too: the range, without the suggestion.
+    let w = at(DesignTarget::Speed(5000.0));
+    assert!(w.contains("lies outside") && !w.contains("rpm”"), "{w}");
+}

@@ -919,7 +919,8 @@ impl Rig {
             grid: true,
             handles: !self.state.present,
             text_px: 12.8,
-            char_em: damperlab::draw::scene::labels::CHAR_EM,
+            lettering: damperlab::draw::scene::labels::Lettering::ESTIMATE,
+            damper_mark: None,
             spring_weights: None,
         });
     }

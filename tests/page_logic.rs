@@ -8,12 +8,19 @@ use damperlab::doc::{Action, Animation, AppState, Edit, Source, Target, chart_pr
 use damperlab::draw::chart_data::{ChartGeometry, chart_data};
 use damperlab::draw::format::{sig, with_unit};
 use damperlab::draw::motion::{displacements, display_scale, largest_motion, model_bounds};
-use damperlab::draw::scene::labels::CHAR_EM;
+use damperlab::draw::scene::labels::Lettering;
 use damperlab::draw::scene::{self, Prim, SceneInput, Style};
 use damperlab::draw::view::{Bounds, ViewTransform};
 use damperlab::model::{Axis, C64, Model};
 use damperlab::solver::{Analysis, Method, Quantity};
 use wasm_bindgen_test::wasm_bindgen_test;
+
+/// A wide font's characters, as Chromium draws the labels on Linux (DejaVu Sans: its semibold
+/// "b" and digits are 0.70 em wide), where names placed for 0.6 em ran into one another.
+const WIDE: Lettering = Lettering {
+    names: 0.72,
+    words: 0.6,
+};
 
 fn edit(state: &AppState, target: Target, key: &str, text: &str) -> AppState {
     state
@@ -551,7 +558,8 @@ fn scene_of(
         grid: false,
         handles: false,
         text_px: 12.8,
-        char_em: CHAR_EM,
+        lettering: Lettering::ESTIMATE,
+        damper_mark: None,
         spring_weights: None,
     };
     (scene::build(&input), view)
@@ -876,13 +884,13 @@ fn labels_never_overprint_and_the_fit_shows_everything() {
         let probes = chart_probes(&model);
         // The estimate's width, and a wide font's as the page measures it (DejaVu Sans at
         // weight 600, where names placed for 0.6 em ran into one another).
-        for (size, text_px, char_em) in [
-            ([390.0, 400.0], 12.8, CHAR_EM),
-            ([350.0, 300.0], 20.0, CHAR_EM),
-            ([800.0, 500.0], 12.8, CHAR_EM),
-            ([390.0, 400.0], 12.8, 0.72),
-            ([350.0, 300.0], 20.0, 0.72),
-            ([800.0, 500.0], 20.0, 0.72),
+        for (size, text_px, lettering) in [
+            ([390.0, 400.0], 12.8, Lettering::ESTIMATE),
+            ([350.0, 300.0], 20.0, Lettering::ESTIMATE),
+            ([800.0, 500.0], 12.8, Lettering::ESTIMATE),
+            ([390.0, 400.0], 12.8, WIDE),
+            ([350.0, 300.0], 20.0, WIDE),
+            ([800.0, 500.0], 20.0, WIDE),
         ] {
             let placeholder = ViewTransform {
                 scale: 1.0,
@@ -899,7 +907,8 @@ fn labels_never_overprint_and_the_fit_shows_everything() {
                 grid: false,
                 handles: false,
                 text_px,
-                char_em,
+                lettering,
+                damper_mark: None,
                 spring_weights: None,
             };
             let reach = damperlab::draw::motion::excursion(&file, &model, 1.0);
@@ -908,7 +917,7 @@ fn labels_never_overprint_and_the_fit_shows_everything() {
                 view: &view,
                 ..input
             });
-            let what = format!("{} at {size:?}, {text_px} px, {char_em} em", entry.slug);
+            let what = format!("{} at {size:?}, {text_px} px, {lettering:?}", entry.slug);
             // Inside the view, with the excursion: the model's outline grown by it is inside.
             let ink = scene::extent(&s).unwrap();
             assert!(
@@ -941,7 +950,13 @@ fn labels_never_overprint_and_the_fit_shows_everything() {
                         ) =>
                     {
                         Some((
-                            text_box(*at, text, *align, font_px(i.style, text_px), char_em),
+                            text_box(
+                                *at,
+                                text,
+                                *align,
+                                font_px(i.style, text_px),
+                                lettering.em(i.style),
+                            ),
                             text.clone(),
                             i.style,
                         ))
@@ -1001,7 +1016,8 @@ fn springs_are_drawn_by_their_strain_energy_and_hit_as_drawn() {
         grid: false,
         handles: false,
         text_px: 12.8,
-        char_em: CHAR_EM,
+        lettering: Lettering::ESTIMATE,
+        damper_mark: None,
         spring_weights: Some(&weights),
     });
     for (k, w) in weights.iter().enumerate() {
@@ -1039,7 +1055,7 @@ fn springs_are_drawn_by_their_strain_energy_and_hit_as_drawn() {
             weight,
         }],
         text_px: 12.8,
-        char_em: CHAR_EM,
+        lettering: Lettering::ESTIMATE,
     };
     let beside = [50.0, scene::HIT_TOLERANCE + 2.0];
     assert_eq!(scene::hit(&line(None), beside, scene::HIT_TOLERANCE), None);
@@ -1265,7 +1281,6 @@ fn a_hidden_output_stays_hidden_while_its_body_is_dragged_and_edited() {
 #[wasm_bindgen_test(unsupported = test)]
 fn a_crowded_model_leaves_out_the_names_it_has_no_room_for() {
     use damperlab::draw::scene::labels::{font_px, text_box};
-    const WIDE_EM: f64 = 0.72;
     let file = damperlab::catalog::generated_chain(500, false);
     let model = Model::check(&file).unwrap();
     let probes = chart_probes(&model);
@@ -1285,7 +1300,8 @@ fn a_crowded_model_leaves_out_the_names_it_has_no_room_for() {
         grid: false,
         handles: false,
         text_px: 12.8,
-        char_em: WIDE_EM,
+        lettering: WIDE,
+        damper_mark: None,
         spring_weights: None,
     };
     let view = scene::fit(&input, 20.0, 0.0);
@@ -1311,7 +1327,7 @@ fn a_crowded_model_leaves_out_the_names_it_has_no_room_for() {
     );
     let boxes: Vec<_> = shown
         .iter()
-        .map(|(t, at, a)| text_box(*at, t, *a, font_px(Style::BodyLabel, 12.8), WIDE_EM))
+        .map(|(t, at, a)| text_box(*at, t, *a, font_px(Style::BodyLabel, 12.8), WIDE.names))
         .collect();
     for (k, a) in boxes.iter().enumerate() {
         for b in &boxes[k + 1..] {
@@ -1357,4 +1373,107 @@ fn undo_brings_back_a_deleted_hidden_output_hidden() {
     let edited = edit(&s, Target::Body(0), "mass", "12");
     let toggled = edited.apply(Action::ToggleOutput(1)).unwrap();
     assert_eq!(toggled.apply(Action::Undo).unwrap().view.hidden, vec![1]);
+}
+
+/// While a damper is designed its mark (a double arrow along its direction and the word
+/// "damper" on a card) is drawn at its point, where the point's own output labels sat: they
+/// keep clear of it, with large text and a wide font as on a projector.
+#[wasm_bindgen_test(unsupported = test)]
+fn labels_keep_clear_of_the_designed_dampers_mark() {
+    use damperlab::draw::scene::labels::{Rect, font_px, text_box};
+    let (file, model) = damperlab::catalog::load("paper-block").unwrap();
+    let probes = chart_probes(&model);
+    let overlap = |a: &Rect, b: &Rect| a[0] < b[2] && b[0] < a[2] && a[1] < b[3] && b[1] < a[3];
+    for (size, text_px, lettering) in [
+        ([320.0, 400.0], 20.0, WIDE),
+        ([600.0, 500.0], 12.8, Lettering::ESTIMATE),
+    ] {
+        let placeholder = ViewTransform {
+            scale: 1.0,
+            origin: [0.0, 0.0],
+        };
+        let input = SceneInput {
+            file: &file,
+            model: &model,
+            view: &placeholder,
+            motion: None,
+            selection: None,
+            probes: &probes,
+            size,
+            grid: false,
+            handles: false,
+            text_px,
+            lettering,
+            // The block's top edge, vertically: where the designer puts it first.
+            damper_mark: Some(([0.0, 0.1], 90.0)),
+            spring_weights: None,
+        };
+        let view = scene::fit(&input, 20.0, 0.0);
+        let s = scene::build(&SceneInput {
+            view: &view,
+            ..input
+        });
+        let mark: Vec<Rect> = s
+            .items
+            .iter()
+            .filter_map(|i| match (&i.prim, i.style) {
+                (Prim::Text { at, text, align }, Style::DraftLabel) => Some(text_box(
+                    *at,
+                    text,
+                    *align,
+                    font_px(i.style, text_px),
+                    lettering.em(i.style),
+                )),
+                (Prim::Arrow { from, to }, Style::Draft) => Some([
+                    from[0].min(to[0]) - 2.0,
+                    from[1].min(to[1]),
+                    from[0].max(to[0]) + 2.0,
+                    from[1].max(to[1]),
+                ]),
+                _ => None,
+            })
+            .collect();
+        assert_eq!(mark.len(), 3, "two arrows and the word");
+        let labels: Vec<(Rect, &str)> = s
+            .items
+            .iter()
+            .filter_map(|i| match &i.prim {
+                Prim::Text { at, text, align }
+                    if matches!(
+                        i.style,
+                        Style::OutputLabel | Style::LoadLabel | Style::BodyLabel
+                    ) && !text.is_empty() =>
+                {
+                    Some((
+                        text_box(
+                            *at,
+                            text,
+                            *align,
+                            font_px(i.style, text_px),
+                            lettering.em(i.style),
+                        ),
+                        text.as_str(),
+                    ))
+                }
+                _ => None,
+            })
+            .collect();
+        assert!(
+            labels.iter().any(|l| l.1.contains("block top")),
+            "{labels:?}"
+        );
+        for (r, text) in &labels {
+            for m in &mark {
+                assert!(
+                    !overlap(r, m),
+                    "{size:?}: \"{text}\" {r:?} under the damper's mark {m:?}"
+                );
+            }
+            // And inside the view: stacked where no side is free, not cut at its edge.
+            assert!(
+                r[0] >= 0.0 && r[1] >= 0.0 && r[2] <= size[0] && r[3] <= size[1],
+                "{size:?}: \"{text}\" {r:?} leaves the view"
+            );
+        }
+    }
 }

@@ -4,7 +4,7 @@
 use wasm_bindgen::{JsCast, JsValue};
 use web_sys::{CanvasRenderingContext2d, HtmlCanvasElement};
 
-use super::scene::labels::font_px;
+use super::scene::labels::{Lettering, font_px};
 use super::scene::{Align, Item, Prim, Scene, Style};
 
 /// How big the view's text and how thick its lines: the page's font size, and more of both
@@ -177,17 +177,29 @@ fn look(style: Style) -> Look {
 }
 
 /// The canvas's 2-D context.
-/// The average width (ems) of the characters labels are made of (names, digits, "%") in the
-/// font and weight the view draws body names with, as this browser renders it: the scene
-/// places its labels by it ([`crate::draw::scene::labels`]). `None` without a 2-D context.
-pub fn label_char_em(canvas: &HtmlCanvasElement) -> Option<f64> {
-    const SAMPLE: &str = "bm0123456789%";
+/// The average widths (ems) of the labels' characters in the fonts the view draws them with,
+/// as this browser renders them: of the names and shares (semibold: a letter and digits, the
+/// widest characters of names such as "b12", and "%") and of the points' labels (regular
+/// words). The scene places its labels by them ([`crate::draw::scene::labels`]). `None`
+/// without a 2-D context.
+pub fn lettering(canvas: &HtmlCanvasElement) -> Option<Lettering> {
     let ctx = context(canvas).ok()?;
-    let weight = look(Style::BodyLabel).weight;
-    ctx.set_font(&format!("{weight} 100px system-ui, sans-serif"));
-    let width = ctx.measure_text(SAMPLE).ok()?.width();
-    let em = width / (100.0 * SAMPLE.chars().count() as f64);
-    (em.is_finite() && em > 0.2).then_some(em)
+    let em = |style: Style, sample: &str| {
+        ctx.set_font(&format!(
+            "{} 100px system-ui, sans-serif",
+            look(style).weight
+        ));
+        let width = ctx.measure_text(sample).ok()?.width();
+        let em = width / (100.0 * sample.chars().count() as f64);
+        (em.is_finite() && em > 0.2).then_some(em)
+    };
+    Some(Lettering {
+        names: em(Style::BodyLabel, "b0123456789%")?,
+        words: em(
+            Style::OutputLabel,
+            "frame (block top), damper mass — vertical",
+        )?,
+    })
 }
 
 pub fn context(canvas: &HtmlCanvasElement) -> Result<CanvasRenderingContext2d, JsValue> {

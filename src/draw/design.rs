@@ -375,12 +375,25 @@ pub fn plan(
         ));
     }
     let sweep = model.sweep;
-    if wanted_hz < sweep.f_min_hz || wanted_hz > sweep.f_max_hz {
+    let in_range = |f: f64| f >= sweep.f_min_hz && f <= sweep.f_max_hz;
+    if !in_range(wanted_hz) {
+        // A speed typed as a bare number is read in Hz; a motor's speed is often meant in rpm.
+        let per_minute =
+            matches!(designer.target, DesignTarget::Speed(_)) && in_range(wanted_hz / 60.0);
         warnings.push(format!(
-            "The target {} lies outside the chart's range ({} to {} Hz).",
+            "The target {} lies outside the chart's range ({} to {} Hz).{}",
             hz_rpm(wanted_hz),
             sig(sweep.f_min_hz, 4),
-            sig(sweep.f_max_hz, 4)
+            sig(sweep.f_max_hz, 4),
+            if per_minute {
+                format!(
+                    " For {} rpm, type “{} rpm”.",
+                    sig(wanted_hz, 4),
+                    sig(wanted_hz, 4)
+                )
+            } else {
+                String::new()
+            }
         ));
     }
     Ok(Plan {

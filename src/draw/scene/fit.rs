@@ -11,7 +11,7 @@ use crate::draw::view::ViewTransform;
 /// The box around everything the scene draws of the model (px): bodies, links, loads, outputs
 /// and their labels, not the grid, the scale bar or the handles. `None` for an empty scene.
 pub fn extent(scene: &Scene) -> Option<Rect> {
-    let (text_px, char_em) = (scene.text_px, scene.char_em);
+    let (text_px, lettering) = (scene.text_px, scene.lettering);
     let mut r = [f64::INFINITY, f64::INFINITY, -f64::INFINITY, -f64::INFINITY];
     let mut grow = |b: Rect| {
         r[0] = r[0].min(b[0]);
@@ -57,7 +57,7 @@ pub fn extent(scene: &Scene) -> Option<Rect> {
                 text,
                 *align,
                 font_px(item.style, text_px),
-                char_em,
+                lettering.em(item.style),
             )),
         }
     }

@@ -71,7 +71,7 @@ fn distance(p: [f64; 2], item: &Item, scene: &Scene) -> f64 {
                 text,
                 *align,
                 font_px(item.style, scene.text_px),
-                scene.char_em,
+                scene.lettering.em(item.style),
             );
             if p[0] >= r[0] - 2.0 && p[0] <= r[2] + 2.0 && p[1] >= r[1] && p[1] <= r[3] {
                 0.0

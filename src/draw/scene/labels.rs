@@ -14,6 +14,32 @@ use super::{Align, Item, Prim, Scene, Style};
 /// it: a semibold system-ui is 0.56 em wide on average on some systems, 0.70 on others, and
 /// names drawn at 0.70 where 0.6 was assumed ran into one another).
 pub const CHAR_EM: f64 = 0.6;
+/// The width of the labels' characters (ems) as the view draws them: the semibold names and
+/// shares (a letter and digits, "b12", "50 %") and the regular labels of points (words,
+/// "frame (block top)"). The page measures both on its canvas; [`Lettering::ESTIMATE`] where it
+/// has not.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Lettering {
+    pub names: f64,
+    pub words: f64,
+}
+
+impl Lettering {
+    pub const ESTIMATE: Lettering = Lettering {
+        names: CHAR_EM,
+        words: CHAR_EM,
+    };
+
+    /// The width for a label of `style`.
+    pub fn em(self, style: Style) -> f64 {
+        if matches!(style, Style::BodyLabel | Style::ShareLabel) {
+            self.names
+        } else {
+            self.words
+        }
+    }
+}
+
 /// Room (px) each side of a body's name or a spring's share for its halo and a gap, so that
 /// two names side by side read as two.
 pub const HALO_PX: f64 = 3.0;
@@ -165,17 +191,29 @@ fn candidates(style: Style) -> &'static [(f64, f64, Align)] {
 /// first (the largest names), then loads, then outputs, each on the first free candidate, else
 /// stacked under its first choice.
 pub fn place(scene: &mut Scene, text_px: f64, size: [f64; 2]) {
-    let char_em = scene.char_em;
+    let lettering = scene.lettering;
     // Every load and output symbol is an obstacle, a label's own marker too: it sits beside
     // its marker, not on it.
     // So is the scale bar in its corner, with its length: a bushing's share beside it was
-    // printed over it.
+    // printed over it. And the mark of a damper being designed (the only draft in a scene as
+    // built): a point's label centred over it was crossed by its arrow and covered by its card.
     let mut taken: Vec<Rect> = scene
         .items
         .iter()
-        .filter(|item| matches!(item.style, Style::Load | Style::Output | Style::ScaleBar))
+        .filter(|item| {
+            matches!(
+                item.style,
+                Style::Load | Style::Output | Style::ScaleBar | Style::Draft | Style::DraftLabel
+            )
+        })
         .filter_map(|item| match &item.prim {
-            Prim::Text { at, text, align } => Some(text_box(*at, text, *align, text_px, char_em)),
+            Prim::Text { at, text, align } => Some(text_box(
+                *at,
+                text,
+                *align,
+                text_px,
+                lettering.em(item.style),
+            )),
             prim => ink_box(prim),
         })
         .collect();
@@ -199,7 +237,7 @@ pub fn place(scene: &mut Scene, text_px: f64, size: [f64; 2]) {
                 .iter_mut()
                 .filter(|it| it.style == style && it.selected == selected)
             {
-                place_one(item, (text_px, char_em), size, &mut taken, &strokes);
+                place_one(item, (text_px, lettering), size, &mut taken, &strokes);
             }
         }
     }
@@ -207,7 +245,7 @@ pub fn place(scene: &mut Scene, text_px: f64, size: [f64; 2]) {
 
 fn place_one(
     item: &mut Item,
-    (text_px, char_em): (f64, f64),
+    (text_px, lettering): (f64, Lettering),
     size: [f64; 2],
     taken: &mut Vec<Rect>,
     strokes: &[Stroke],
@@ -217,6 +255,7 @@ fn place_one(
         return;
     };
     let px = font_px(style, text_px);
+    let char_em = lettering.em(style);
     // `build` leaves each label at its anchor: the body's centre, the load's or output's point.
     let anchor = *at;
     let options = candidates(style);
@@ -252,45 +291,48 @@ fn place_one(
         };
         [p[0] + dx, p[1]]
     };
-    // The first free side inside the view and off the strokes, else inside the view, else
-    // one moved into the view, else the first free side.
-    let mut chosen = None;
-    for (within, off_strokes, moved) in [
+    let first_free = |passes: &[(bool, bool, bool)]| {
+        for &(within, off_strokes, moved) in passes {
+            for &option in options {
+                let (mut p, a) = spot(option);
+                if moved {
+                    p = into_view(p, a);
+                }
+                if let Some(r) =
+                    free(p, a).filter(|r| (!within || inside(r)) && (!off_strokes || clear(r)))
+                {
+                    return Some((p, a, r));
+                }
+            }
+        }
+        None
+    };
+    // Every side taken (several labels at one spot, or a damper's mark over the point): stack
+    // under the first choice, moved into the view. (A body's name stays at its centre: it is
+    // inside its outline, and drawn with a halo.)
+    let stacked = |within: bool| {
+        if style == Style::BodyLabel {
+            return None;
+        }
+        let (p0, a0) = spot(options[0]);
+        let step = LINE_EM * px;
+        (1..=12).find_map(|k| {
+            let p = into_view([p0[0], p0[1] + k as f64 * step], a0);
+            free(p, a0)
+                .filter(|r| !within || inside(r))
+                .map(|r| (p, a0, r))
+        })
+    };
+    // Inside the view first: on a side, off the strokes, then on them, then moved along into
+    // the view; then stacked inside it; only then partly outside.
+    let chosen = first_free(&[
         (true, true, false),
         (true, false, false),
         (true, false, true),
-        (false, false, false),
-    ] {
-        for &option in options {
-            let (mut p, a) = spot(option);
-            if moved {
-                p = into_view(p, a);
-            }
-            if let Some(r) =
-                free(p, a).filter(|r| (!within || inside(r)) && (!off_strokes || clear(r)))
-            {
-                chosen = Some((p, a, r));
-                break;
-            }
-        }
-        if chosen.is_some() {
-            break;
-        }
-    }
-    // Every side taken (several labels at one spot): stack under the first choice, moved into
-    // the view. (A body's name stays at its centre: it is inside its outline, and drawn with a
-    // halo.)
-    if chosen.is_none() && style != Style::BodyLabel {
-        let (p0, a0) = spot(options[0]);
-        let step = LINE_EM * px;
-        for k in 1..=12 {
-            let p = into_view([p0[0], p0[1] + k as f64 * step], a0);
-            if let Some(r) = free(p, a0) {
-                chosen = Some((p, a0, r));
-                break;
-            }
-        }
-    }
+    ])
+    .or_else(|| stacked(true))
+    .or_else(|| first_free(&[(false, false, false)]))
+    .or_else(|| stacked(false));
     // Nowhere free: a body's name or a spring's share printed over others reads as none of
     // them ("b2b6b11…" along a 500-body chain), so it is left out (the part's name is in its
     // fields). The selected part keeps its name, and a load or an output its label, which
@@ -357,7 +399,7 @@ mod tests {
         let mut scene = Scene {
             items: vec![coil, marker.clone(), label(100.0)],
             text_px: 12.0,
-            char_em: CHAR_EM,
+            lettering: Lettering::ESTIMATE,
         };
         place(&mut scene, 12.0, [400.0, 300.0]);
         let Prim::Text { at, align, .. } = &scene.items[2].prim else {
@@ -369,7 +411,7 @@ mod tests {
         let mut scene = Scene {
             items: vec![marker, label(100.0)],
             text_px: 12.0,
-            char_em: CHAR_EM,
+            lettering: Lettering::ESTIMATE,
         };
         place(&mut scene, 12.0, [400.0, 300.0]);
         let Prim::Text { at, align, .. } = &scene.items[1].prim else {
@@ -410,7 +452,7 @@ mod tests {
         let mut scene = Scene {
             items: vec![bar, length.clone(), share],
             text_px: 12.0,
-            char_em: CHAR_EM,
+            lettering: Lettering::ESTIMATE,
         };
         place(&mut scene, 12.0, [400.0, 300.0]);
         let Prim::Text { at, text, align } = &scene.items[2].prim else {

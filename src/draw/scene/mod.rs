@@ -92,8 +92,8 @@ pub struct Scene {
     pub items: Vec<Item>,
     /// The size of ordinary text (px) that the labels were placed for.
     pub text_px: f64,
-    /// The width of the labels' characters (ems) they were placed for.
-    pub char_em: f64,
+    /// The width of the labels' characters they were placed for.
+    pub lettering: labels::Lettering,
 }
 
 impl Default for Scene {
@@ -101,7 +101,7 @@ impl Default for Scene {
         Scene {
             items: Vec::new(),
             text_px: 0.0,
-            char_em: labels::CHAR_EM,
+            lettering: labels::Lettering::ESTIMATE,
         }
     }
 }
@@ -123,9 +123,12 @@ pub struct SceneInput<'a> {
     pub handles: bool,
     /// The size of the view's text (px): the page's, larger with "large text".
     pub text_px: f64,
-    /// The width of a label's character (ems) in the font the view draws them with
-    /// ([`labels::CHAR_EM`] where it has not been measured).
-    pub char_em: f64,
+    /// The width of the labels' characters in the fonts the view draws them with
+    /// ([`labels::Lettering::ESTIMATE`] where it has not measured them).
+    pub lettering: labels::Lettering,
+    /// While a dynamic damper is designed, where it goes (a point of the model) and along which
+    /// direction (degrees): marked with a double arrow and its name, which labels keep clear of.
+    pub damper_mark: Option<([f64; 2], f64)>,
     /// Each spring's share of the selected mode's strain energy (0 to 1, in model order),
     /// drawn as line weight with a percentage beside the larger ones; `None`: plain springs.
     pub spring_weights: Option<&'a [f64]>,
@@ -199,7 +202,7 @@ pub fn build(input: &SceneInput) -> Scene {
     let mut s = Scene {
         items: Vec::new(),
         text_px: input.text_px,
-        char_em: input.char_em,
+        lettering: input.lettering,
     };
     if input.grid {
         grid(input, &mut s);
@@ -395,6 +398,10 @@ pub fn build(input: &SceneInput) -> Scene {
         }
     }
 
+    if let Some((at, deg)) = input.damper_mark {
+        damper_mark(input.view.to_screen(at), deg, &mut s);
+    }
+
     labels::place(&mut s, input.text_px, input.size);
 
     if input.handles
@@ -536,4 +543,35 @@ fn body_prim(input: &SceneInput, j: usize) -> Prim {
             radius: 6.0,
         },
     }
+}
+
+/// The designed damper's point and direction: a double arrow, a ring and the word "damper" on a
+/// card (px).
+fn damper_mark(p: [f64; 2], deg: f64, scene: &mut Scene) {
+    let (c, s) = (deg.to_radians().cos(), -deg.to_radians().sin());
+    let arm = 30.0;
+    for sign in [1.0, -1.0] {
+        scene.items.push(Item::new(
+            Prim::Arrow {
+                from: p,
+                to: [p[0] + sign * arm * c, p[1] + sign * arm * s],
+            },
+            Style::Draft,
+        ));
+    }
+    scene.items.push(Item::new(
+        Prim::Circle {
+            centre: p,
+            radius: 5.0,
+        },
+        Style::Draft,
+    ));
+    scene.items.push(Item::new(
+        Prim::Text {
+            at: [p[0] + arm * c + 6.0, p[1] + arm * s - 8.0],
+            text: "damper".to_owned(),
+            align: Align::Left,
+        },
+        Style::DraftLabel,
+    ));
 }

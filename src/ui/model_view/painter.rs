@@ -14,6 +14,7 @@ use crate::doc::Target;
 use crate::draw::canvas::Legibility;
 use crate::draw::interaction::Overlay;
 use crate::draw::motion::{displacements, excursion, model_bounds};
+use crate::draw::scene::labels::Lettering;
 use crate::draw::scene::{self, Align, Item, Prim, Scene, SceneInput, Style};
 use crate::draw::view::{Bounds, ViewTransform};
 use crate::model::{C64, Model, ModelFile, Probe};
@@ -59,8 +60,8 @@ pub struct Painter {
     pub looping: bool,
     /// A paint asked for by [`Painter::request`], at the next frame.
     pending: Option<AnimationFrame>,
-    /// The labels' character width (ems), once measured on the canvas.
-    char_em: Option<f64>,
+    /// The labels' character widths, once measured on the canvas.
+    lettering: Option<Lettering>,
 }
 
 impl Painter {
@@ -91,25 +92,25 @@ impl Painter {
             weights: None,
             looping: false,
             pending: None,
-            char_em: None,
+            lettering: None,
         }
     }
 
-    /// The width of the labels' characters (ems) in the font the canvas draws them with,
-    /// measured once; the estimate until there is a canvas.
-    fn char_em(&mut self) -> f64 {
-        if let Some(em) = self.char_em {
-            return em;
+    /// The width of the labels' characters in the fonts the canvas draws them with, measured
+    /// once; the estimate until there is a canvas.
+    fn lettering(&mut self) -> Lettering {
+        if let Some(l) = self.lettering {
+            return l;
         }
-        let Some(em) = self
+        let Some(l) = self
             .canvas
             .as_ref()
-            .and_then(crate::draw::canvas::label_char_em)
+            .and_then(crate::draw::canvas::lettering)
         else {
-            return crate::draw::scene::labels::CHAR_EM;
+            return Lettering::ESTIMATE;
         };
-        self.char_em = Some(em);
-        em
+        self.lettering = Some(l);
+        l
     }
 
     /// Paints at the next animation frame, once however often this is asked before then (the
@@ -148,7 +149,7 @@ impl Painter {
             scale: 1.0,
             origin: [0.0, 0.0],
         };
-        let char_em = self.char_em();
+        let lettering = self.lettering();
         let input = SceneInput {
             file: &self.file,
             model: &self.model,
@@ -160,7 +161,8 @@ impl Painter {
             grid: false,
             handles: false,
             text_px: self.legibility.text_px,
-            char_em,
+            lettering,
+            damper_mark: None,
             spring_weights: None,
         };
         let view = scene::fit(&input, FIT_MARGIN, key.1);
@@ -202,7 +204,7 @@ impl Painter {
             )),
             _ => None,
         };
-        let char_em = self.char_em();
+        let lettering = self.lettering();
         let input = SceneInput {
             file: &self.file,
             model: &self.model,
@@ -214,48 +216,15 @@ impl Painter {
             grid: self.editable,
             handles: self.editable,
             text_px: self.legibility.text_px,
-            char_em,
+            lettering,
+            damper_mark: self.damper_mark,
             spring_weights: self.weights.as_deref(),
         };
         self.scene = scene::build(&input);
         let mut shown = self.scene.clone();
         overlay_items(&self.overlay, self.size, &mut shown);
-        if let Some((at, deg)) = self.damper_mark {
-            damper_mark(view.to_screen(at), deg, &mut shown);
-        }
         let _ = crate::draw::canvas::render(&canvas, &shown, self.size, self.dpr, self.legibility);
     }
-}
-
-/// The designed damper's mounting point (screen px) and the direction its spring acts along,
-/// an arrow both ways through the point (the damper pulls and pushes), named.
-fn damper_mark(p: [f64; 2], deg: f64, scene: &mut Scene) {
-    let (c, s) = (deg.to_radians().cos(), -deg.to_radians().sin());
-    let arm = 30.0;
-    for sign in [1.0, -1.0] {
-        scene.items.push(Item::new(
-            Prim::Arrow {
-                from: p,
-                to: [p[0] + sign * arm * c, p[1] + sign * arm * s],
-            },
-            Style::Draft,
-        ));
-    }
-    scene.items.push(Item::new(
-        Prim::Circle {
-            centre: p,
-            radius: 5.0,
-        },
-        Style::Draft,
-    ));
-    scene.items.push(Item::new(
-        Prim::Text {
-            at: [p[0] + arm * c + 6.0, p[1] + arm * s - 8.0],
-            text: "damper".to_owned(),
-            align: Align::Left,
-        },
-        Style::DraftLabel,
-    ));
 }
 
 /// The overlay's draft, snap mark and read-out, drawn over the scene; the read-out stays inside
