@@ -15,8 +15,9 @@ use damperlab::model::{Axis, C64, Model};
 use damperlab::solver::{Analysis, Method, Quantity};
 use wasm_bindgen_test::wasm_bindgen_test;
 
-/// A wide font's characters, as Chromium draws the labels on Linux (DejaVu Sans: its semibold
-/// "b" and digits are 0.70 em wide), where names placed for 0.6 em ran into one another.
+/// A wide font's characters, as Chromium draws the labels on Linux (DejaVu Sans, measured in
+/// the page: the names' sample 0.72 em a character at weight 600, the words' 0.52 at 400),
+/// where names placed for 0.6 em ran into one another.
 const WIDE: Lettering = Lettering {
     names: 0.72,
     words: 0.6,

@@ -5,14 +5,15 @@
 //!
 //! The boxes are estimates (the scene is built without a canvas to measure text with): each
 //! character as wide as the view measured its font's characters on average (the scene's
-//! `char_em`, else [`CHAR_EM`]), a line [`LINE_EM`] high, and room for the halo each side of
-//! the names and shares drawn with one.
+//! [`Lettering`], else [`CHAR_EM`]), a line [`LINE_EM`] high, and room for the halo each side
+//! of the names and shares drawn with one. The mark of a damper being designed is an obstacle
+//! too, and a label is kept inside the view where it can be.
 
 use super::{Align, Item, Prim, Scene, Style};
 
-/// Width of a character in ems where the view has not measured its font (the page measures
-/// it: a semibold system-ui is 0.56 em wide on average on some systems, 0.70 on others, and
-/// names drawn at 0.70 where 0.6 was assumed ran into one another).
+/// Width of a character in ems where the view has not measured its fonts. (The page measures
+/// them: in Chromium on Linux, DejaVu Sans, the names' "b12" is 0.70 em a character at weight
+/// 600 and the sample of words 0.52 at 400; names placed for 0.6 ran into one another.)
 pub const CHAR_EM: f64 = 0.6;
 /// The width of the labels' characters (ems) as the view draws them: the semibold names and
 /// shares (a letter and digits, "b12", "50 %") and the regular labels of points (words,
