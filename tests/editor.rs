@@ -12,7 +12,7 @@ use damperlab::doc::{
 };
 use damperlab::draw::interaction::{Context, Interaction, Out, Pointer, PointerKind};
 use damperlab::draw::motion::model_bounds;
-use damperlab::draw::scene::{self, SceneInput};
+use damperlab::draw::scene::{self, Align, Prim, SceneInput, Style};
 use damperlab::draw::snap::{self, SnapKind};
 use damperlab::draw::view::ViewTransform;
 use damperlab::model::{Axis, LinkKind, LoadKind, Model, ModelFile, Shape};
@@ -1300,12 +1300,21 @@ fn a_resize_past_the_opposite_side_stops_short_of_it() {
 #[wasm_bindgen_test(unsupported = test)]
 fn left_aligned_labels_are_hit_where_they_are_drawn() {
     let r = Rig::new(AppState::initial());
-    // The load's label starts 8 px right of its point: a click just right of the label's start
-    // hits the load, and one a label's width to the left of it does not.
-    let p = r.view.to_screen([0.05, 0.0]);
-    let start = [p[0] + 12.0, p[1] + 16.0];
+    // The load's label is drawn from its point on rightwards: a click just right of the
+    // label's start hits the load, and one a label's width to the left of it does not.
+    let (at, align) = r
+        .scene
+        .items
+        .iter()
+        .find_map(|i| match (&i.prim, i.style) {
+            (Prim::Text { at, align, .. }, Style::LoadLabel) => Some((*at, *align)),
+            _ => None,
+        })
+        .expect("the load's label");
+    assert_eq!(align, Align::Left);
+    let start = [at[0] + 4.0, at[1]];
     assert_eq!(scene::hit(&r.scene, start, 1.0), Some(Target::Load(0)));
-    let left = [p[0] - 30.0, p[1] + 16.0];
+    let left = [at[0] - 42.0, at[1]];
     assert_ne!(scene::hit(&r.scene, left, 1.0), Some(Target::Load(0)));
 }
 

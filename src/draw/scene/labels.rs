@@ -309,19 +309,25 @@ fn place_one(
         None
     };
     // Every side taken (several labels at one spot, or a damper's mark over the point): stack
-    // under the first choice, moved into the view. (A body's name stays at its centre: it is
+    // on the nearest free line beside a side, moved into the view. (A body's name stays at its centre: it is
     // inside its outline, and drawn with a halo.)
     let stacked = |within: bool| {
         if style == Style::BodyLabel {
             return None;
         }
-        let (p0, a0) = spot(options[0]);
+        // The nearest free line first: one line under the first choice, then over it, then
+        // under and over the other sides, then two lines away, and so on.
         let step = LINE_EM * px;
         (1..=12).find_map(|k| {
-            let p = into_view([p0[0], p0[1] + k as f64 * step], a0);
-            free(p, a0)
-                .filter(|r| !within || inside(r))
-                .map(|r| (p, a0, r))
+            options.iter().find_map(|&option| {
+                let (p0, a) = spot(option);
+                [1.0, -1.0].into_iter().find_map(|dir| {
+                    let p = into_view([p0[0], p0[1] + dir * k as f64 * step], a);
+                    free(p, a)
+                        .filter(|r| !within || inside(r))
+                        .map(|r| (p, a, r))
+                })
+            })
         })
     };
     // Inside the view first: on a side, off the strokes, then on them, then moved along into
