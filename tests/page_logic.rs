@@ -11,7 +11,7 @@ use damperlab::draw::motion::{displacements, display_scale, largest_motion, mode
 use damperlab::draw::scene::labels::Lettering;
 use damperlab::draw::scene::{self, Prim, SceneInput, Style};
 use damperlab::draw::view::{Bounds, ViewTransform};
-use damperlab::model::{Axis, C64, Model};
+use damperlab::model::{Axis, C64, Model, ModelFile, Probe};
 use damperlab::solver::{Analysis, Method, Quantity};
 use wasm_bindgen_test::wasm_bindgen_test;
 
@@ -22,6 +22,45 @@ const WIDE: Lettering = Lettering {
     names: 0.72,
     words: 0.6,
 };
+
+/// The model view's input for `model` at rest in a view of `size`: nothing selected, no grid
+/// or handles, no damper's mark, the view itself still to be fitted ([`fitted`]).
+fn at_rest<'a>(
+    (file, model, probes): (&'a ModelFile, &'a Model, &'a [Probe]),
+    size: [f64; 2],
+    text_px: f64,
+    lettering: Lettering,
+) -> SceneInput<'a> {
+    SceneInput {
+        file,
+        model,
+        view: &ViewTransform {
+            scale: 1.0,
+            origin: [0.0, 0.0],
+        },
+        motion: None,
+        selection: None,
+        probes,
+        size,
+        grid: false,
+        handles: false,
+        text_px,
+        lettering,
+        damper_mark: None,
+        spring_weights: None,
+    }
+}
+
+/// The view that fits `input`'s model (20 px margin, `reach` m of motion around it), as the
+/// page opens it, and the scene drawn in it.
+fn fitted(input: SceneInput, reach: f64) -> (ViewTransform, scene::Scene) {
+    let view = scene::fit(&input, 20.0, reach);
+    let s = scene::build(&SceneInput {
+        view: &view,
+        ..input
+    });
+    (view, s)
+}
 
 fn edit(state: &AppState, target: Target, key: &str, text: &str) -> AppState {
     state
@@ -893,31 +932,11 @@ fn labels_never_overprint_and_the_fit_shows_everything() {
             ([350.0, 300.0], 20.0, WIDE),
             ([800.0, 500.0], 20.0, WIDE),
         ] {
-            let placeholder = ViewTransform {
-                scale: 1.0,
-                origin: [0.0, 0.0],
-            };
-            let input = SceneInput {
-                file: &file,
-                model: &model,
-                view: &placeholder,
-                motion: None,
-                selection: None,
-                probes: &probes,
-                size,
-                grid: false,
-                handles: false,
-                text_px,
-                lettering,
-                damper_mark: None,
-                spring_weights: None,
-            };
             let reach = damperlab::draw::motion::excursion(&file, &model, 1.0);
-            let view = scene::fit(&input, 20.0, reach);
-            let s = scene::build(&SceneInput {
-                view: &view,
-                ..input
-            });
+            let (view, s) = fitted(
+                at_rest((&file, &model, &probes), size, text_px, lettering),
+                reach,
+            );
             let what = format!("{} at {size:?}, {text_px} px, {lettering:?}", entry.slug);
             // Inside the view, with the excursion: the model's outline grown by it is inside.
             let ink = scene::extent(&s).unwrap();
@@ -1286,30 +1305,13 @@ fn a_crowded_model_leaves_out_the_names_it_has_no_room_for() {
     let model = Model::check(&file).unwrap();
     let probes = chart_probes(&model);
     let size = [390.0, 300.0];
-    let placeholder = ViewTransform {
-        scale: 1.0,
-        origin: [0.0, 0.0],
-    };
-    let input = SceneInput {
-        file: &file,
-        model: &model,
-        view: &placeholder,
-        motion: None,
-        selection: Some(Target::Body(250)),
-        probes: &probes,
-        size,
-        grid: false,
-        handles: false,
-        text_px: 12.8,
-        lettering: WIDE,
-        damper_mark: None,
-        spring_weights: None,
-    };
-    let view = scene::fit(&input, 20.0, 0.0);
-    let s = scene::build(&SceneInput {
-        view: &view,
-        ..input
-    });
+    let (_, s) = fitted(
+        SceneInput {
+            selection: Some(Target::Body(250)),
+            ..at_rest((&file, &model, &probes), size, 12.8, WIDE)
+        },
+        0.0,
+    );
     let names: Vec<_> = s
         .items
         .iter()
@@ -1389,31 +1391,14 @@ fn labels_keep_clear_of_the_designed_dampers_mark() {
         ([320.0, 400.0], 20.0, WIDE),
         ([600.0, 500.0], 12.8, Lettering::ESTIMATE),
     ] {
-        let placeholder = ViewTransform {
-            scale: 1.0,
-            origin: [0.0, 0.0],
-        };
-        let input = SceneInput {
-            file: &file,
-            model: &model,
-            view: &placeholder,
-            motion: None,
-            selection: None,
-            probes: &probes,
-            size,
-            grid: false,
-            handles: false,
-            text_px,
-            lettering,
-            // The block's top edge, vertically: where the designer puts it first.
-            damper_mark: Some(([0.0, 0.1], 90.0)),
-            spring_weights: None,
-        };
-        let view = scene::fit(&input, 20.0, 0.0);
-        let s = scene::build(&SceneInput {
-            view: &view,
-            ..input
-        });
+        let (_, s) = fitted(
+            SceneInput {
+                // The block's top edge, vertically: where the designer puts it first.
+                damper_mark: Some(([0.0, 0.1], 90.0)),
+                ..at_rest((&file, &model, &probes), size, text_px, lettering)
+            },
+            0.0,
+        );
         let mark: Vec<Rect> = s
             .items
             .iter()

@@ -4,7 +4,7 @@
 use wasm_bindgen::{JsCast, JsValue};
 use web_sys::{CanvasRenderingContext2d, HtmlCanvasElement};
 
-use super::scene::labels::{Lettering, font_px};
+use super::scene::labels::{Lettering, font_px, haloed};
 use super::scene::{Align, Item, Prim, Scene, Style};
 
 /// How big the view's text and how thick its lines: the page's font size, and more of both
@@ -176,7 +176,6 @@ fn look(style: Style) -> Look {
     }
 }
 
-/// The canvas's 2-D context.
 /// The average widths (ems) of the labels' characters in the fonts the view draws them with,
 /// as this browser renders them: of the names and shares (semibold: a letter and digits, the
 /// widest characters of names such as "b12", and "%") and of the points' labels (regular
@@ -202,6 +201,7 @@ pub fn lettering(canvas: &HtmlCanvasElement) -> Option<Lettering> {
     })
 }
 
+/// The canvas's 2-D context.
 pub fn context(canvas: &HtmlCanvasElement) -> Result<CanvasRenderingContext2d, JsValue> {
     canvas
         .get_context("2d")?
@@ -420,7 +420,7 @@ fn draw_item(pen: &mut Pen, item: &Item, legibility: Legibility) -> Result<(), J
                 pen.width(1.0);
                 pen.stroke("rgba(13, 34, 54, 0.35)");
                 ctx.stroke_rect(left - 4.0, at[1] - 0.7 * px, width + 8.0, 1.4 * px);
-            } else if matches!(item.style, Style::BodyLabel | Style::ShareLabel) {
+            } else if haloed(item.style) {
                 // A halo keeps the name readable over springs and outlines.
                 pen.width(3.0);
                 pen.stroke("rgba(255, 255, 255, 0.85)");

@@ -386,11 +386,8 @@ pub fn plan(
             sig(sweep.f_min_hz, 4),
             sig(sweep.f_max_hz, 4),
             if per_minute {
-                format!(
-                    " For {} rpm, type “{} rpm”.",
-                    sig(wanted_hz, 4),
-                    sig(wanted_hz, 4)
-                )
+                let number = sig(wanted_hz, 4);
+                format!(" For {number} rpm, type “{number} rpm”.")
             } else {
                 String::new()
             }

@@ -1136,7 +1136,6 @@ fn within(z: C64, bound: f64) -> bool {
     }
 }
 
-/// `row −= f · pivot`, entry by entry.
 /// The row from `k` on whose entry in column `k` of the row-major r × r `m` is largest in
 /// modulus, and that entry's squared modulus: the partial pivot of elimination step k.
 pub(super) fn pivot_row(m: &[C64], r: usize, k: usize) -> (usize, f64) {
@@ -1150,6 +1149,7 @@ pub(super) fn pivot_row(m: &[C64], r: usize, k: usize) -> (usize, f64) {
     (p, best)
 }
 
+/// `row −= f · pivot`, entry by entry.
 #[cfg(not(all(target_arch = "wasm32", target_feature = "simd128")))]
 pub(super) fn sub_scaled(row: &mut [C64], pivot: &[C64], f: C64) {
     for (x, &u) in row.iter_mut().zip(pivot) {

@@ -33,12 +33,18 @@ impl Lettering {
 
     /// The width for a label of `style`.
     pub fn em(self, style: Style) -> f64 {
-        if matches!(style, Style::BodyLabel | Style::ShareLabel) {
+        if haloed(style) {
             self.names
         } else {
             self.words
         }
     }
+}
+
+/// Whether labels of `style` are the bodies' names and the springs' shares, which the view
+/// draws semibold with a white halo (the others regular, without one).
+pub fn haloed(style: Style) -> bool {
+    matches!(style, Style::BodyLabel | Style::ShareLabel)
 }
 
 /// Room (px) each side of a body's name or a spring's share for its halo and a gap, so that
@@ -262,11 +268,7 @@ fn place_one(
     let options = candidates(style);
     let spot = |(dx, dy, a): (f64, f64, Align)| ([anchor[0] + dx * px, anchor[1] + dy * px], a);
     // Names and shares are drawn with a halo: their boxes keep room for it.
-    let pad = if matches!(style, Style::BodyLabel | Style::ShareLabel) {
-        HALO_PX
-    } else {
-        0.0
-    };
+    let pad = if haloed(style) { HALO_PX } else { 0.0 };
     let boxed = |p: [f64; 2], a: Align| {
         let r = text_box(p, text, a, px, char_em);
         [r[0] - pad, r[1], r[2] + pad, r[3]]

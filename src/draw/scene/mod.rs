@@ -545,8 +545,8 @@ fn body_prim(input: &SceneInput, j: usize) -> Prim {
     }
 }
 
-/// The designed damper's point and direction: a double arrow, a ring and the word "damper" on a
-/// card (px).
+/// The designed damper's mounting point (screen px) and the direction its spring acts along,
+/// an arrow both ways through the point (the damper pulls and pushes), named.
 fn damper_mark(p: [f64; 2], deg: f64, scene: &mut Scene) {
     let (c, s) = (deg.to_radians().cos(), -deg.to_radians().sin());
     let arm = 30.0;
