@@ -13,6 +13,7 @@
 pub mod assemble;
 #[cfg(not(target_arch = "wasm32"))]
 mod avx;
+pub mod band;
 pub mod damper;
 pub mod effect;
 pub mod energy;

@@ -336,12 +336,29 @@ fn natural_modes(asm: &Assembly) -> Result<(Vec<f64>, DMatrix<f64>, usize), Solv
 }
 
 /// The eigenvalues and orthonormal eigenvectors (columns) of the symmetric `h`, or `None` if
-/// the iteration does not converge. Natively by faer (blocked Householder tridiagonalisation
+/// the iteration does not converge. A banded `h` (a chain of bodies numbered along it) by
+/// [`super::band`], in order n² b instead of n³, unless its iterations do not settle; else
+/// densely.
+fn symmetric_eigen(h: DMatrix<f64>) -> Option<SymmetricEigen<f64, nalgebra::Dyn>> {
+    let n = h.nrows();
+    let b = super::band::half_bandwidth(h.as_slice(), n);
+    if super::band::pays(n, b)
+        && let Some((values, vectors)) = super::band::symmetric_eigen(h.as_slice(), n, b)
+    {
+        return Some(SymmetricEigen {
+            eigenvalues: DVector::from_vec(values),
+            eigenvectors: DMatrix::from_vec(n, n, vectors),
+        });
+    }
+    dense_symmetric_eigen(h)
+}
+
+/// The dense symmetric eigensolver. Natively by faer (blocked Householder tridiagonalisation
 /// and divide and conquer: two to three times nalgebra's speed for a few hundred DOFs); in
 /// the page by [`super::symeig`] on flat columns (faer would add to the page's size, for
 /// models whose analysis a worker runs anyway).
 #[cfg(not(target_arch = "wasm32"))]
-fn symmetric_eigen(h: DMatrix<f64>) -> Option<SymmetricEigen<f64, nalgebra::Dyn>> {
+fn dense_symmetric_eigen(h: DMatrix<f64>) -> Option<SymmetricEigen<f64, nalgebra::Dyn>> {
     let n = h.nrows();
     let evd = faer::MatRef::from_column_major_slice(h.as_slice(), n, n)
         .self_adjoint_eigen(faer::Side::Lower);
@@ -355,7 +372,7 @@ fn symmetric_eigen(h: DMatrix<f64>) -> Option<SymmetricEigen<f64, nalgebra::Dyn>
 }
 
 #[cfg(target_arch = "wasm32")]
-fn symmetric_eigen(h: DMatrix<f64>) -> Option<SymmetricEigen<f64, nalgebra::Dyn>> {
+fn dense_symmetric_eigen(h: DMatrix<f64>) -> Option<SymmetricEigen<f64, nalgebra::Dyn>> {
     let n = h.nrows();
     let (values, vectors) = super::symeig::symmetric_eigen(h.as_slice(), n)?;
     Some(SymmetricEigen {
@@ -737,6 +754,73 @@ fn largest_three(values: impl Iterator<Item = f64>) -> Vec<(f64, usize)> {
 mod tests {
     use super::*;
     use crate::model::Model;
+
+    /// The 200-body chain (600 DOFs, half-bandwidth 5) is where the banded eigensolver takes
+    /// over natively: its natural frequencies agree with the dense solver's to rounding of the
+    /// largest, its shapes are M-orthonormal and each satisfies K φ = ω² M φ.
+    #[test]
+    fn a_long_chain_takes_the_banded_eigensolver_and_agrees_with_the_dense_one() {
+        let model = Model::check(&crate::catalog::generated_chain(200, false)).unwrap();
+        let asm = Assembly::new(&model);
+        let n = asm.len();
+        let s: Vec<f64> = asm.mass.iter().map(|m| 1.0 / m.sqrt()).collect();
+        let h = DMatrix::from_fn(n, n, |i, j| asm.stiffness[(i, j)] * s[i] * s[j]);
+        assert!(super::super::band::pays(
+            n,
+            super::super::band::half_bandwidth(h.as_slice(), n)
+        ));
+        let modes = Modes::undamped(&asm).unwrap();
+        let mut dense: Vec<f64> = dense_symmetric_eigen(h)
+            .unwrap()
+            .eigenvalues
+            .iter()
+            .copied()
+            .collect();
+        dense.sort_by(f64::total_cmp);
+        let top = dense[n - 1];
+        for (i, (w, l)) in modes.omega.iter().zip(&dense).enumerate() {
+            assert!(
+                (w * w - l).abs() <= 1e-13 * top,
+                "mode {}: {} vs {l}",
+                i + 1,
+                w * w
+            );
+        }
+        let m_dot = |a: usize, b: usize| -> f64 {
+            (0..n)
+                .map(|k| modes.shapes[(k, a)] * asm.mass[k] * modes.shapes[(k, b)])
+                .sum()
+        };
+        for a in (0..n).step_by(7) {
+            for b in (a % 5..n).step_by(11) {
+                let want = if a == b { 1.0 } else { 0.0 };
+                assert!(
+                    (m_dot(a, b) - want).abs() < 1e-12,
+                    "φ{a}ᵀ M φ{b} = {}",
+                    m_dot(a, b)
+                );
+            }
+        }
+        for a in (0..n).step_by(13) {
+            let phi = modes.shapes.column(a);
+            let k_phi = &asm.stiffness * phi;
+            let w2 = modes.omega[a] * modes.omega[a];
+            let residual = (0..n)
+                .map(|k| (k_phi[k] - w2 * asm.mass[k] * phi[k]).powi(2))
+                .sum::<f64>()
+                .sqrt();
+            let scale = (0..n)
+                .map(|k| asm.mass[k] * phi[k] * phi[k])
+                .sum::<f64>()
+                .sqrt()
+                * top;
+            assert!(
+                residual < 1e-12 * scale,
+                "mode {}: residual {residual:e}",
+                a + 1
+            );
+        }
+    }
 
     /// The scan gives what the stable descending sort of all values begins with, ties and
     /// all, for lists shorter and longer than three.

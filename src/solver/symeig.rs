@@ -185,9 +185,22 @@ fn tridiagonalise(v: &mut [f64], d: &mut [f64], e: &mut [f64], n: usize) {
     e[0] = 0.0;
 }
 
+/// The eigenvalues, ascending, of the symmetric tridiagonal with diagonal `d` and subdiagonal
+/// `e[1..]` (`e[0]` ignored, the layout of [`tridiagonalise`]); `None` if the QL iteration does
+/// not converge. (The banded eigensolver's, [`super::band`].)
+pub(crate) fn tridiagonal_eigenvalues(mut d: Vec<f64>, mut e: Vec<f64>) -> Option<Vec<f64>> {
+    let n = d.len();
+    if n == 0 {
+        return Some(d);
+    }
+    ql(&mut [], &mut d, &mut e, n)?;
+    let order = crate::sort::ascending(&d);
+    Some(order.iter().map(|&i| d[i]).collect())
+}
+
 /// The implicit QL iteration on the tridiagonal (`d`, `e` from [`tridiagonalise`]),
-/// accumulating its rotations into `v`: on return `d` holds the eigenvalues and the columns of
-/// `v` the eigenvectors. `None` if an eigenvalue needs more than [`MAX_ITERATIONS`].
+/// accumulating its rotations into `v` (unless `v` is empty): on return `d` holds the
+/// eigenvalues and the columns of `v` the eigenvectors. `None` if an eigenvalue needs more than [`MAX_ITERATIONS`].
 fn ql(v: &mut [f64], d: &mut [f64], e: &mut [f64], n: usize) -> Option<()> {
     for i in 1..n {
         e[i - 1] = e[i];
@@ -243,8 +256,10 @@ fn ql(v: &mut [f64], d: &mut [f64], e: &mut [f64], n: usize) -> Option<()> {
                 c = p / r;
                 p = c * d[i] - s * g;
                 d[i + 1] = h + s * (c * g + s * d[i]);
-                let (left, right) = v.split_at_mut((i + 1) * n);
-                rotate(&mut left[i * n..], &mut right[..n], c, s);
+                if !v.is_empty() {
+                    let (left, right) = v.split_at_mut((i + 1) * n);
+                    rotate(&mut left[i * n..], &mut right[..n], c, s);
+                }
             }
             p = -s * s2 * c3 * el1 * e[l] / dl1;
             e[l] = s * p;
@@ -263,7 +278,7 @@ fn ql(v: &mut [f64], d: &mut [f64], e: &mut [f64], n: usize) -> Option<()> {
 /// plain formula where the squares are safely in range, else LAPACK's `dlapy2` scaling. The
 /// QL sweep takes one per rotation, and in the page `f64::hypot` is a slow call into the
 /// runtime's software version.
-fn hypot(a: f64, b: f64) -> f64 {
+pub(crate) fn hypot(a: f64, b: f64) -> f64 {
     let (x, y) = (a.abs(), b.abs());
     let (big, small) = if x >= y { (x, y) } else { (y, x) };
     if big > 1e-150 && big < 1e150 {
