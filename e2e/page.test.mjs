@@ -175,6 +175,19 @@ test("opening a bad file keeps the model and says what is wrong", async () => {
   await page.setInputFiles("#open-file", { name: "car.json", mimeType: "application/json", buffer: text });
   await page.waitForFunction(() => document.querySelectorAll("#modes-table tbody tr").length === 2);
   assert.deepEqual(await tableFrequencies(page), ["0.9325", "1.501"]);
+  // A file whose own excitation frequency lies outside its range opens at the range's end,
+  // and says so beside the cursor.
+  const car = JSON.parse(text);
+  car.analysis = { ...car.analysis, excitation_hz: 250 };
+  await page.setInputFiles("#open-file", { name: "car-250.json", mimeType: "application/json", buffer: Buffer.from(JSON.stringify(car)) });
+  const fMax = car.analysis.f_max_hz;
+  await page.waitForFunction((f) => Math.abs(Number(document.querySelector("#chart-canvas").getAttribute("aria-valuenow")) - f) < 1e-9, fMax);
+  assert.match(await page.locator("#cursor-hz-error").textContent(), /^The model's excitation frequency: 250 Hz is outside the chart's range, .*–.* Hz: the cursor is at its end\.$/);
+  assert.equal(await page.getAttribute("#cursor-hz", "aria-invalid"), "false");
+  // Moved elsewhere, the cursor has nothing to explain.
+  await page.fill("#cursor-hz", String(fMax / 2));
+  await page.press("#cursor-hz", "Enter");
+  await page.waitForFunction(() => document.querySelector("#cursor-hz-error").textContent === "");
 });
 
 test("the layout reflows: projector, laptop and portrait tablet", async () => {

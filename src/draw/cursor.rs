@@ -8,6 +8,23 @@
 //! golden-section search on `amplitude(f)` between the samples either side of the extreme one,
 //! to a relative width of [`TOLERANCE`].
 
+/// The cursor for a frequency `f` (Hz) given outside the chart's range `sweep`: the range's
+/// nearer end, and the words saying so; `None` inside it. The same words for a typed frequency
+/// and for a model whose own excitation frequency (`analysis.excitation_hz`) lies outside its
+/// range, which the page opens at the end.
+pub fn outside_range(f: f64, sweep: &crate::model::Sweep) -> Option<(f64, String)> {
+    let inside = f.clamp(sweep.f_min_hz, sweep.f_max_hz);
+    (inside != f).then(|| {
+        let text = format!(
+            "{} Hz is outside the chart's range, {}–{} Hz: the cursor is at its end.",
+            super::format::sig(f, 4),
+            super::format::sig(sweep.f_min_hz, 4),
+            super::format::sig(sweep.f_max_hz, 4)
+        );
+        (inside, text)
+    })
+}
+
 /// Which extreme to go to.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Extreme {
@@ -121,6 +138,27 @@ pub fn next(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A frequency outside the range goes to the nearer end, with words naming it and the range;
+    /// one inside (its ends included) stays, without words.
+    #[test]
+    fn a_frequency_outside_the_range_goes_to_its_end() {
+        let sweep = crate::model::Sweep {
+            f_min_hz: 0.1,
+            f_max_hz: 10.0,
+            ..crate::model::check::DEFAULT_SWEEP
+        };
+        let (at, text) = outside_range(250.0, &sweep).unwrap();
+        assert_eq!(at, 10.0);
+        assert_eq!(
+            text,
+            "250 Hz is outside the chart's range, 0.1–10 Hz: the cursor is at its end."
+        );
+        assert_eq!(outside_range(0.05, &sweep).unwrap().0, 0.1);
+        for f in [0.1, 3.0, 10.0] {
+            assert_eq!(outside_range(f, &sweep), None, "{f}");
+        }
+    }
 
     /// |H| of a single-DOF oscillator, k = 1, m = 1, ζ given: the peak is at
     /// f_n √(1 − 2ζ²), with f_n = 1/(2π).

@@ -19,7 +19,7 @@ use crate::draw::chart_data::{
     ChartData, ChartGeometry, Comparison, Role, chart_data, marker_note, motion_phase_deg,
     output_name,
 };
-use crate::draw::cursor::Extreme;
+use crate::draw::cursor::{Extreme, outside_range};
 use crate::draw::design::parse_speed;
 use crate::draw::format::{sig, with_unit};
 use crate::model::Axis;
@@ -344,16 +344,9 @@ pub fn ChartView(props: &Props) -> Html {
             let input: HtmlInputElement = e.target_unchecked_into();
             match parse_speed(&input.value()) {
                 Ok(f) => {
-                    let inside = f.clamp(sweep.f_min_hz, sweep.f_max_hz);
-                    cursor_error.set((inside != f).then(|| {
-                        let text = format!(
-                            "{} Hz is outside the chart's range, {}–{} Hz: the cursor is at its end.",
-                            sig(f, 4),
-                            sig(sweep.f_min_hz, 4),
-                            sig(sweep.f_max_hz, 4)
-                        );
-                        (text, inside.to_bits())
-                    }));
+                    let outside = outside_range(f, &sweep);
+                    let inside = outside.as_ref().map_or(f, |(inside, _)| *inside);
+                    cursor_error.set(outside.map(|(inside, text)| (text, inside.to_bits())));
                     state.dispatch(Action::SetExcitation(inside));
                 }
                 Err(why) => cursor_error.set(Some((
@@ -521,6 +514,14 @@ pub fn ChartView(props: &Props) -> Html {
         .as_ref()
         .filter(|(_, at)| *at == r.excitation_hz.to_bits())
         .map(|(text, _)| text.clone());
+    // A model that opens with its own excitation frequency outside its range says why the
+    // cursor is at the end, while it is there.
+    let model_outside = r
+        .model
+        .excitation_hz
+        .and_then(|f| outside_range(f, &sweep))
+        .filter(|(inside, _)| *inside == r.excitation_hz)
+        .map(|(_, text)| format!("The model's excitation frequency: {text}"));
     let cursor_controls = html! {
         <div class="cursor-controls" role="group" aria-label="Excitation frequency">
             <span class="jumps" aria-hidden="true">{ "peak" }</span>
@@ -535,7 +536,7 @@ pub fn ChartView(props: &Props) -> Html {
                     aria-invalid={cursor_message.is_some().to_string()}
                     value={format!("{} Hz", sig(r.excitation_hz, 6))} />
             </label>
-            <span class="field-error" id="cursor-hz-error" role="status">{ cursor_message.clone().unwrap_or_default() }</span>
+            <span class="field-error" id="cursor-hz-error" role="status">{ cursor_message.clone().or(model_outside).unwrap_or_default() }</span>
         </div>
     };
 
