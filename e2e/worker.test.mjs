@@ -42,9 +42,11 @@ async function recordInput(page) {
   });
 }
 
-async function pressKeys(page, count) {
+/// Presses Shift `count` times, 150 ms apart (only while `whileShown` is on the page, if
+/// given); the round trips to the page.
+async function pressKeys(page, count, whileShown) {
   const roundTrips = [];
-  for (let k = 0; k < count; k++) {
+  for (let k = 0; k < count && (!whileShown || (await page.isVisible(whileShown))); k++) {
     await page.keyboard.press("Shift");
     const t = performance.now();
     await page.evaluate(() => 0);
@@ -59,8 +61,10 @@ test("the 500-body chain: analysed in the worker, input answered meanwhile, a ne
   await recordInput(page);
   await page.setInputFiles("#open-file", { name: "chain-500.json", mimeType: "application/json", buffer: chain(500, false) });
   await page.waitForSelector("#analysing", { timeout: 30000 });
-  const roundTrips = await pressKeys(page, 9);
-  assert.equal(await page.evaluate(() => window.__damperlab.workerAnalyses || 0), 0, "the analysis took under 2 s?");
+  // The analysis takes about 1.2 s on a quiet machine (since the banded eigensolver; 3.2 s
+  // before): three keys fit in it, and the edit that supersedes it.
+  const roundTrips = await pressKeys(page, 3);
+  assert.equal(await page.evaluate(() => window.__damperlab.workerAnalyses || 0), 0, "the analysis took under half a second?");
 
   // The newer edit: the first spring's first number.
   await page.click("#part-spring0");
@@ -73,13 +77,15 @@ test("the 500-body chain: analysed in the worker, input answered meanwhile, a ne
   // The keys that follow measure the page while the analysis runs, not behind the edit's own
   // rendering of a 500-body model.
   await page.locator("#model-canvas").focus();
-  await page.waitForTimeout(500);
-  roundTrips.push(...(await pressKeys(page, 9)));
+  await page.waitForTimeout(200);
+  const during = await pressKeys(page, 9, "#analysing");
+  roundTrips.push(...during);
 
   const delays = await page.evaluate(() => window.__delays);
   const longest = await page.evaluate(() => Math.max(0, ...window.__longTasks));
   console.log(`500-body chain (1500 DOF) in the worker: input delay median ${median(delays).toFixed(1)} ms, max ${Math.max(...delays).toFixed(1)} ms over ${delays.length} keys; round trip to the page median ${median(roundTrips).toFixed(1)} ms; longest task meanwhile ${longest.toFixed(0)} ms`);
-  assert.ok(delays.length >= 18, `only ${delays.length} key events arrived`);
+  assert.ok(during.length >= 2, `only ${during.length} keys pressed while the newer analysis ran`);
+  assert.ok(delays.length >= roundTrips.length, `${delays.length} key events arrived for ${roundTrips.length} keys`);
   assert.ok(median(delays) < 100, `input delay median ${median(delays)} ms`);
   assert.ok(Math.max(...delays) < 100, `input delay max ${Math.max(...delays)} ms`);
 
