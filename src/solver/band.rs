@@ -10,29 +10,29 @@
 //! 2. the tridiagonal's eigenvalues come from the implicit QL iteration
 //!    ([`super::symeig::tridiagonal_eigenvalues`]);
 //! 3. each eigenvector from inverse iteration on the band itself, `(A − σ I) y = x`, through a
-//!    banded LU with partial pivoting (order n b² per vector), two iterations past the point
-//!    where the residual is small, each vector kept orthogonal by Gram–Schmidt to those of the
+//!    banded LU with partial pivoting (order n b² per vector), one iteration more once the
+//!    residual is small, each vector kept orthogonal by Gram–Schmidt to those of the
 //!    eigenvalues less than [`CLUSTER`] ‖A‖ below its own (LAPACK's `dstein` keeps a whole run
 //!    of such eigenvalues together, which in a dense spectrum grows with n).
 //!
 //! The eigenvalues have the dense solvers' accuracy (an error of order ε ‖A‖). A vector's error
-//! along the eigenvector of an eigenvalue a gap g away is about ε ‖A‖ / g: below ε / [`CLUSTER`]
-//! outside the window, and inside it Gram–Schmidt takes it out. Every vector's residual
-//! `‖A v − λ v‖` is checked. A vector that does not converge, or a window too large for
-//! Gram–Schmidt to be cheap (many equal bodies that nothing couples, or many small eigenvalues
-//! far below ‖A‖), gives `None`, and the caller takes a dense solver.
+//! along the eigenvector of an eigenvalue a gap g away is about its residual over g; inside the
+//! window Gram–Schmidt takes it out, and outside it the residual check (at most 8 √n ε ‖A‖)
+//! bounds it by 8 √n ε / [`CLUSTER`], 7e-11 at 1500 DOFs (typically it is of order ε ‖A‖ / g,
+//! 1e-14 in the tests). A vector that does not converge, or a window too wide for Gram–Schmidt
+//! to be cheap (many equal bodies that nothing couples, or many small eigenvalues far below
+//! ‖A‖, found from the eigenvalues before any vector), gives `None`, and the caller takes a
+//! dense solver. The band is scaled by a power of two to ‖A‖ ≈ 1 first, so any scale works.
 
 /// Each eigenvector is made orthogonal explicitly to those of the eigenvalues less than this
 /// times ‖A‖₁ below its own (LAPACK's `dstein` uses the same 10⁻³).
 pub const CLUSTER: f64 = 1e-3;
 
-/// The most vectors one is kept orthogonal to, 64 or a quarter of the eigenvalues: Gram–Schmidt
-/// against c vectors costs order c n per vector (n³ / 4 in all for a quarter of them), which a
-/// graded spectrum, many small eigenvalues far below ‖A‖, may need; more are left to a dense
-/// solver.
-fn max_window(n: usize) -> usize {
-    (n / 4).max(64)
-}
+/// The most vectors one is kept orthogonal to. Gram–Schmidt against w vectors costs order w n
+/// per vector, so a wider window (many equal bodies that nothing couples, or many small
+/// eigenvalues far below ‖A‖) is left to a dense solver, as found from the eigenvalues before
+/// any vector is computed.
+const MAX_WINDOW: usize = 64;
 
 /// Inverse iterations per vector at most; from a random start one or two reach the residual
 /// bound, and one more follows.
@@ -70,7 +70,17 @@ pub fn symmetric_eigen(a: &[f64], n: usize, b: usize) -> Option<(Vec<f64>, Vec<f
         return None;
     }
     let b = b.min(n.saturating_sub(1));
-    let band = Band::from_dense(a, n, b);
+    if b == 0 {
+        // A diagonal: its entries in order, with the unit vectors.
+        let diagonal: Vec<f64> = (0..n).map(|i| a[i * n + i]).collect();
+        let order = crate::sort::ascending(&diagonal);
+        let mut vectors = vec![0.0; n * n];
+        for (k, &i) in order.iter().enumerate() {
+            vectors[k * n + i] = 1.0;
+        }
+        return Some((order.iter().map(|&i| diagonal[i]).collect(), vectors));
+    }
+    let mut band = Band::from_dense(a, n, b);
     let norm = band.norm();
     if norm == 0.0 {
         let mut vectors = vec![0.0; n * n];
@@ -79,9 +89,15 @@ pub fn symmetric_eigen(a: &[f64], n: usize, b: usize) -> Option<(Vec<f64>, Vec<f
         }
         return Some((vec![0.0; n], vectors));
     }
+    // Scaled by a power of two to ‖A‖₁ ≈ 1, exactly (the rounding is the unscaled matrix's), so
+    // that the inverse iteration's sizes, about 1 / (ε ‖A‖), stay in range at any scale.
+    let scale = 2f64.powi((-norm.log2().round()).clamp(-1000.0, 1000.0) as i32);
+    band.a.iter_mut().for_each(|x| *x *= scale);
+    let norm = band.norm();
     let (d, e) = band.tridiagonal();
-    let values = super::symeig::tridiagonal_eigenvalues(d, e)?;
+    let mut values = super::symeig::tridiagonal_eigenvalues(d, e)?;
     let vectors = band.inverse_iteration(&values, norm)?;
+    values.iter_mut().for_each(|v| *v /= scale);
     Some((values, vectors))
 }
 
@@ -202,7 +218,7 @@ impl Band {
 
     /// An eigenvector for each of `values` (ascending), by inverse iteration: the columns of the
     /// result, column-major. `None` if a vector does not reach its residual bound or a cluster
-    /// exceeds [`max_window`].
+    /// exceeds [`MAX_WINDOW`].
     fn inverse_iteration(&self, values: &[f64], norm: f64) -> Option<Vec<f64>> {
         let n = self.n;
         let mut vectors = vec![0.0; n * n];
@@ -210,24 +226,27 @@ impl Band {
         // The iteration stops once its residual estimate is below `tol`; a vector is accepted
         // at a residual below `accept` (a dense solver's is a few ε ‖A‖).
         let tol = 4.0 * (n as f64).sqrt() * f64::EPSILON * norm;
-        let accept = 8.0 * n as f64 * f64::EPSILON * norm;
+        let accept = 8.0 * (n as f64).sqrt() * f64::EPSILON * norm;
+        // Each vector's window: the eigenvalues within CLUSTER ‖A‖ below its own (a window,
+        // not the whole run of close eigenvalues that `dstein` takes: in a dense spectrum that
+        // run grows with n, and a vector's error along the eigenvector of an eigenvalue a gap
+        // g away is only about ε ‖A‖ / g).
+        let mut starts = Vec::with_capacity(n);
         let mut start = 0;
+        for (j, &lambda) in values.iter().enumerate() {
+            while lambda - values[start] > CLUSTER * norm {
+                start += 1;
+            }
+            if j - start >= MAX_WINDOW {
+                return None;
+            }
+            starts.push(start);
+        }
         let mut shift = 0.0;
         let mut seed = 0x9e37_79b9_7f4a_7c15_u64;
         let mut x = vec![0.0; n];
         let mut scratch = vec![0.0; n];
-        for j in 0..n {
-            let lambda = values[j];
-            // The vectors this one is kept orthogonal to: those of the eigenvalues within
-            // CLUSTER ‖A‖ below it (a window, not the whole run of close eigenvalues that
-            // `dstein` takes: in a dense spectrum that run grows with n, and a vector's error
-            // along the eigenvector of an eigenvalue a gap g away is only about ε ‖A‖ / g).
-            while lambda - values[start] > CLUSTER * norm {
-                start += 1;
-            }
-            if j - start >= max_window(n) {
-                return None;
-            }
+        for (j, (&lambda, &start)) in values.iter().zip(&starts).enumerate() {
             shift = if start == j {
                 lambda
             } else {
@@ -263,10 +282,11 @@ impl Band {
                 for v in x.iter_mut() {
                     *v /= size;
                 }
-                // (A − σ I) x = x_before / size: the residual is about 1 / size. One more
-                // iteration after it is small takes out what remains of the neighbouring
-                // eigenvalues' vectors (about ε ‖A‖ over their gap after the first).
-                if 1.0 / size <= tol {
+                // (A − σ I) x = x_before / size: the residual about σ is about 1 / size, and
+                // about λ at most that and |σ − λ| more. One more iteration after it is small
+                // takes out what remains of the neighbouring eigenvalues' vectors (about
+                // ε ‖A‖ over their gap after the first).
+                if 1.0 / size <= tol + (shift - lambda).abs() {
                     settled += 1;
                     if settled == 2 {
                         break;
@@ -476,6 +496,8 @@ mod tests {
             (300, 5, 0.3, 1e-3, true),
             (150, 5, 4.0, 1e12, true),
             (300, 5, 8.0, 1.0, false),
+            (90, 3, 1.0, 1e-150, true),
+            (90, 3, 1.0, 1e150, true),
         ] {
             let mut a = vec![0.0; n * n];
             for j in 0..n {
@@ -510,7 +532,7 @@ mod tests {
     }
 
     /// Equal bodies that nothing couples give one eigenvalue many times over: within
-    /// [`max_window`] its vectors still come out orthonormal; beyond it the dense solver is
+    /// [`MAX_WINDOW`] its vectors still come out orthonormal; beyond it the dense solver is
     /// asked for.
     #[wasm_bindgen_test(unsupported = test)]
     fn repeated_eigenvalues_give_an_orthonormal_basis_or_the_dense_route() {

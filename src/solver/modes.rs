@@ -337,7 +337,7 @@ fn natural_modes(asm: &Assembly) -> Result<(Vec<f64>, DMatrix<f64>, usize), Solv
 
 /// The eigenvalues and orthonormal eigenvectors (columns) of the symmetric `h`, or `None` if
 /// the iteration does not converge. A banded `h` (a chain of bodies numbered along it) by
-/// [`super::band`], in order n² b instead of n³, unless its iterations do not settle; else
+/// [`super::band`], in order n² b² instead of n³, unless its iterations do not settle; else
 /// densely.
 fn symmetric_eigen(h: DMatrix<f64>) -> Option<SymmetricEigen<f64, nalgebra::Dyn>> {
     let n = h.nrows();
