@@ -132,6 +132,12 @@ test("above the live limit: the worker's modes are the command line's; a drag is
   const expected = cli("modes", file, "--json").modes.map((m) => sig4(m.frequency_hz));
   assert.equal(expected.length, 120);
   assert.deepEqual(await tableFrequencies(page), expected);
+  // With dashpots the worker sent its results first without the damped poles, then with
+  // them; the page computed none itself (that would hold it for the poles' whole time).
+  assert.equal(await page.evaluate(() => window.__damperlab.workerPartials), 1);
+  assert.equal(await page.evaluate(() => window.__damperlab.dampedModes || 0), 0);
+  await page.waitForSelector("#damping-follows", { state: "detached", timeout: 10000 });
+  assert.doesNotMatch((await page.$$eval("#modes-table tbody tr td:nth-child(3)", (c) => c.map((x) => x.textContent))).join(" "), /…/);
 
   // Dragging a body: the page says it analyses when the drag ends, then does.
   const before = await page.evaluate(() => window.__damperlab.workerAnalyses);

@@ -26,6 +26,11 @@ fn main() {
 /// (0 displacement, 1 velocity, 2 acceleration): see `damperlab::ui::worker::analyse`.
 #[cfg(target_arch = "wasm32")]
 #[wasm_bindgen::prelude::wasm_bindgen]
-pub fn analyse_model(model: &str, quantity: u32) -> Result<Vec<f64>, wasm_bindgen::JsError> {
-    damperlab::ui::worker::analyse(model, quantity).map_err(|e| wasm_bindgen::JsError::new(&e))
+pub fn analyse_model(
+    model: &str,
+    quantity: u32,
+    exact: bool,
+) -> Result<Vec<f64>, wasm_bindgen::JsError> {
+    damperlab::ui::worker::analyse(model, quantity, exact)
+        .map_err(|e| wasm_bindgen::JsError::new(&e))
 }

@@ -207,11 +207,13 @@ pub fn App() -> Html {
         use_effect_with(
             (computed.revision, computed.quantity, dragging),
             move |&(revision, quantity, dragging)| {
-                let needed = computed
-                    .analysis
-                    .as_ref()
-                    .as_ref()
-                    .is_ok_and(|a| a.poles.is_none());
+                // (Not for the worker's first results: it sends the poles next.)
+                let needed = !computed.poles_follow
+                    && computed
+                        .analysis
+                        .as_ref()
+                        .as_ref()
+                        .is_ok_and(|a| a.poles.is_none());
                 if needed && !dragging {
                     let later = Closure::once_into_js(move || {
                         // A newer result will schedule its own.
@@ -238,6 +240,14 @@ pub fn App() -> Html {
         .as_ref()
         .filter(|r| r.revision == computed.revision && r.quantity == computed.quantity)
         .cloned();
+    // Whether the results shown have the exact damping: refined here, or the worker's second
+    // results for the same revision (which must redraw what its first drew).
+    let exact = refined.is_some()
+        || computed
+            .analysis
+            .as_ref()
+            .as_ref()
+            .is_ok_and(|a| a.poles.is_some());
 
     let response = refined
         .as_ref()
@@ -272,7 +282,7 @@ pub fn App() -> Html {
         })
     };
     // What the response is of: the comparisons follow its frequencies and quantity.
-    let response_key = (computed.revision, computed.quantity, refined.is_some());
+    let response_key = (computed.revision, computed.quantity, exact);
     let preview = {
         let (plan, computed, response) = (plan.clone(), computed.clone(), response.clone());
         use_counted_memo((plan.1, response_key), move |_| {
@@ -349,7 +359,7 @@ pub fn App() -> Html {
             revision: computed.revision,
             quantity: computed.quantity,
             excitation_bits: excitation.to_bits(),
-            refined: refined.is_some(),
+            refined: exact,
             plan: plan.1,
             preview: preview.1,
             baseline: baseline.1,
@@ -572,7 +582,8 @@ pub fn App() -> Html {
     });
     let deferred =
         state.gesture.is_some() && computed.revision != revision && worker::too_large(&state.model);
-    let status = worker::status_view(*analysing, deferred, &state.model);
+    let poles_follow = computed.poles_follow && computed.revision == revision && !*analysing;
+    let status = worker::status_view(*analysing, deferred, poles_follow, &state.model);
     let failure = results.analysis.as_ref().as_ref().err().filter(|_| !*analysing).map(|e| {
         html! { <div class="notice" role="alert"><span>{ format!("This model cannot be analysed: {e}") }</span></div> }
     });

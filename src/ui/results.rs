@@ -34,6 +34,9 @@ pub struct Computed {
     pub inputs: Rc<std::cell::RefCell<Vec<f64>>>,
     /// What views derive from this analysis on demand (see [`Derived`]).
     pub derived: Rc<Derived>,
+    /// A large model's first results from the worker, whose damped poles (each mode's exact
+    /// damping) the worker sends next: the page does not compute them itself.
+    pub poles_follow: bool,
 }
 
 /// What is derived from one analysis only when a view asks for it, then kept with the
@@ -76,6 +79,7 @@ pub fn compute(state: &AppState, now: impl Fn() -> f64, inputs: Vec<f64>) -> Com
         response_ms: now() - start,
         inputs: Rc::new(std::cell::RefCell::new(inputs)),
         derived: Rc::default(),
+        poles_follow: false,
     }
 }
 

@@ -138,6 +138,14 @@ pub fn superseded() {
     count(&o, "workerSuperseded");
 }
 
+/// Records the first results of an analysis in the worker that sends its damped poles next
+/// (a model with dashpots): its time from request to those results (ms), in `workerPartials`.
+pub fn worker_partial(ms: f64) {
+    let Some(o) = store() else { return };
+    set(&o, "lastWorkerPartialMs", ms);
+    count(&o, "workerPartials");
+}
+
 /// Records an analysis in the worker: its time from request to results (ms), in
 /// `workerAnalyses`.
 pub fn worker_analysis(ms: f64) {

@@ -81,10 +81,13 @@ fn now() -> f64 {
     js_sys::Date::now()
 }
 
-/// The worker's side: the full analysis of the model in `json` (modes, damped poles, and the
-/// chart's response over the sweep refined around them), then the times it took (ms), as one
-/// array: `[analysis ms, response ms, transfer…]`.
-pub fn analyse(json: &str, quantity: u32) -> Result<Vec<f64>, String> {
+/// The worker's side: the analysis of the model in `json`, then the times it took (ms), as one
+/// array: `[analysis ms, response ms, transfer…]`. `exact`: the full analysis (modes, damped
+/// poles, and the chart's response over the sweep refined around them); else without the
+/// damped poles (each mode's damping estimated, as the page's first drawing of a small model
+/// has it), which with dashpots is sent first: the poles of a large model take most of the
+/// time (the 200-body chain's 1200 of them about 40 s, its modes and response a few).
+pub fn analyse(json: &str, quantity: u32, exact: bool) -> Result<Vec<f64>, String> {
     let (_, model) = Model::from_json(json).map_err(|e| e.to_string())?;
     let quantity = match quantity {
         1 => Quantity::Velocity,
@@ -92,7 +95,12 @@ pub fn analyse(json: &str, quantity: u32) -> Result<Vec<f64>, String> {
         _ => Quantity::Displacement,
     };
     let start = now();
-    let analysis = Analysis::new(&model).map_err(|e| e.to_string())?;
+    let analysis = if exact {
+        Analysis::new(&model)
+    } else {
+        Analysis::for_response(&model)
+    }
+    .map_err(|e| e.to_string())?;
     let analysis_ms = now() - start;
     let start = now();
     let response = (!analysis.assembly.is_empty()).then(|| {
@@ -112,8 +120,9 @@ pub fn analyse(json: &str, quantity: u32) -> Result<Vec<f64>, String> {
     Ok(out)
 }
 
-/// The main thread's side: the [`Computed`] of `state` from the worker's array.
-fn rebuild(state: &AppState, data: &[f64], inputs: Vec<f64>) -> Option<Computed> {
+/// The main thread's side: the [`Computed`] of `state` from the worker's array (`partial`: the
+/// first of two, the damped poles to follow).
+fn rebuild(state: &AppState, data: &[f64], inputs: Vec<f64>, partial: bool) -> Option<Computed> {
     let (times, rest) = data.split_at_checked(2)?;
     let t = transfer::decode(rest)?;
     let model = state.model.clone();
@@ -137,6 +146,7 @@ fn rebuild(state: &AppState, data: &[f64], inputs: Vec<f64>) -> Option<Computed>
         response_ms: times[1],
         inputs: Rc::new(RefCell::new(inputs)),
         derived: Rc::default(),
+        poles_follow: partial,
     })
 }
 
@@ -155,6 +165,7 @@ pub fn placeholder(state: &AppState) -> Computed {
         response_ms: 0.0,
         inputs: Rc::default(),
         derived: Rc::default(),
+        poles_follow: false,
     }
 }
 
@@ -228,24 +239,31 @@ impl Analyser {
         self.requests.set(id);
         self.running.set(Some(id));
         let (json, quantity) = (state.file.to_json(), quantity_code(state.view.quantity));
+        let poles_follow = !state.model.dashpots.is_empty();
         let this = Rc::downgrade(self);
         let started = now();
         // The results of request `id`, or why there are none (then the worker is ended, so that
-        // the next request gets a fresh one).
-        let finish = Rc::new(move |data: Result<Vec<f64>, String>| {
+        // the next request gets a fresh one). `partial`: the first results of two, the request
+        // still running for its damped poles.
+        let finish = Rc::new(move |data: Result<Vec<f64>, String>, partial: bool| {
             let Some(this) = this.upgrade() else { return };
             if this.running.get() != Some(id) {
                 return;
             }
-            this.running.set(None);
-            if data.is_err()
-                && let Some(w) = this.worker.borrow_mut().take()
-            {
-                w.terminate();
+            let partial = partial && data.is_ok();
+            if !partial {
+                this.running.set(None);
+                if data.is_err()
+                    && let Some(w) = this.worker.borrow_mut().take()
+                {
+                    w.terminate();
+                }
+                super::telemetry::worker_analysis(now() - started);
+            } else {
+                super::telemetry::worker_partial(now() - started);
             }
-            super::telemetry::worker_analysis(now() - started);
             done(data.and_then(|d| {
-                rebuild(&state, &d, super::telemetry::take_inputs())
+                rebuild(&state, &d, super::telemetry::take_inputs(), partial)
                     .ok_or_else(|| "the worker's results do not fit the model".to_owned())
             }));
         });
@@ -257,6 +275,7 @@ impl Analyser {
                 if get("id").and_then(|v| v.as_f64()) != Some(id as f64) {
                     return;
                 }
+                let partial = get("partial").is_some_and(|v| v.is_truthy());
                 finish(
                     match get("result").and_then(|r| r.dyn_into::<js_sys::Float64Array>().ok()) {
                         Some(array) => Ok(array.to_vec()),
@@ -264,12 +283,13 @@ impl Analyser {
                             .and_then(|v| v.as_string())
                             .unwrap_or_else(|| "the analysis failed in the worker".to_owned())),
                     },
+                    partial,
                 );
             })
         };
         // The worker's script or module could not load (or it ran out of memory).
         let on_error = Closure::<dyn FnMut(web_sys::Event)>::new(move |_: web_sys::Event| {
-            finish(Err("the analysis worker stopped".to_owned()))
+            finish(Err("the analysis worker stopped".to_owned()), false)
         });
         let worker = self.worker.borrow();
         let worker = worker.as_ref().expect("started above");
@@ -283,6 +303,8 @@ impl Analyser {
             ("id", JsValue::from_f64(id as f64)),
             ("model", JsValue::from_str(&json)),
             ("quantity", JsValue::from_f64(quantity as f64)),
+            // With dashpots the results come in two messages: without, then with the poles.
+            ("poles_follow", JsValue::from_bool(poles_follow)),
         ] {
             let _ = js_sys::Reflect::set(&message, &JsValue::from_str(k), &v);
         }
@@ -333,22 +355,29 @@ pub fn schedule(
 /// it is too large to analyse live while it is dragged (`#analysis-deferred`). Both float over
 /// the page's foot (`.status-toast`): one that came and went above the panels moved the model
 /// view 55 px under a pointer in the middle of a drag, and the drag's edit with it.
-pub fn status_view(analysing: bool, deferred: bool, model: &Model) -> Html {
+pub fn status_view(analysing: bool, deferred: bool, poles_follow: bool, model: &Model) -> Html {
     let n = dofs(model);
+    // A long one says how long, and where it is quicker.
+    let seconds = expected_seconds(model);
+    let long = if seconds >= 20.0 {
+        format!(
+            " It may take {} here; the command line (damperlab modes, frf) is far quicker.",
+            duration_words(seconds)
+        )
+    } else {
+        String::new()
+    };
     if analysing {
-        // A long one says how long, and where it is quicker.
-        let seconds = expected_seconds(model);
-        let long = if seconds >= 20.0 {
-            format!(
-                " It may take {} here; the command line (damperlab modes, frf) is far quicker.",
-                duration_words(seconds)
-            )
-        } else {
-            String::new()
-        };
         html! {
             <div class="notice info status-toast" role="status" id="analysing" aria-live="polite">
                 <span>{ format!("Analysing… ({n} DOFs, in the background: the greyed frequencies and response are from the model before this edit; the page stays usable, and a newer edit restarts it.){long}") }</span>
+            </div>
+        }
+    } else if poles_follow {
+        // The worker's first results are shown; the damped poles take most of the time.
+        html! {
+            <div class="notice info status-toast" role="status" id="damping-follows" aria-live="polite">
+                <span>{ format!("Computing the exact damping… ({n} DOFs, {} damped poles, in the background: the ζ column fills in when they are found; the frequencies and the response shown are this model's.){long}", 2 * n) }</span>
             </div>
         }
     } else if deferred {
