@@ -38,9 +38,11 @@ pub fn dofs(model: &Model) -> usize {
 }
 
 /// About how long the page's analysis of `model` takes (s), for the note while it runs: it
-/// grows as n³, from the page's figures on this project's 2-core machine (the 500-body chain,
-/// 1500 DOFs, in about 8 s with Rayleigh damping; with dashpots the 100-body chain, 300 DOFs,
-/// in about 3 s, and the 500-body one in 6 to 8 minutes: its 3000 damped poles).
+/// grows as n³, from the page's figures on this project's 2-core machine (with Rayleigh
+/// damping 1500 DOFs in about 3 to 8 s densely; the 500-body chain takes 1.2 s through the
+/// banded eigensolver, so this bound is high for chains; with dashpots the 100-body chain,
+/// 300 DOFs, in about 3 s, and the 500-body one in 6 to 8 minutes: its 3000 damped poles,
+/// which since the worker sends its results twice is the wait for the exact damping).
 pub fn expected_seconds(model: &Model) -> f64 {
     let n = dofs(model) as f64;
     if model.dashpots.is_empty() {
