@@ -2,6 +2,11 @@
 //! model's loads at 1000 frequencies, for 1, 3, 10, 30 and 100 bodies, with Rayleigh damping
 //! and with dashpots. `scripts/bench.sh` runs it and prints the medians.
 
+/// The native allocator, as in the CLI (Cargo.toml says why).
+#[cfg(not(target_arch = "wasm32"))]
+#[global_allocator]
+static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use damperlab::catalog::generated_chain;
 use damperlab::model::Model;

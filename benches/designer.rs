@@ -4,6 +4,11 @@
 //! `paper-block-damper` (the paper's block and its damper) and the generated 30-body chain.
 //! `scripts/bench.sh designer` runs it and prints the medians.
 
+/// The native allocator, as in the CLI (Cargo.toml says why).
+#[cfg(not(target_arch = "wasm32"))]
+#[global_allocator]
+static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 use criterion::{Criterion, criterion_group, criterion_main};
 use damperlab::catalog::generated_chain;
 use damperlab::model::{Axis, Model, ModelFile, Probe};

@@ -1,35 +1,22 @@
 //! The banded symmetric eigensolver (`damperlab::solver::band`) against the dense ones, on the
-//! generated chains' `M^{-1/2} K M^{-1/2}`: the median on-CPU time (ms) of the banded route,
+//! generated chains' `M^{-1/2} K M^{-1/2}`: the median on-CPU time (ms, `support/clock.rs`) of the banded route,
 //! of the page's dense solver (`symeig`, Householder and QL) and natively of faer's, and where
 //! the banded one is chosen (`band::pays`). This is where `pays`'s crossover comes from.
 //!
 //! Usage: `cargo run --release --example band [bodies ...]` (default 10 16 20 30 50 100 200 500).
 
-use std::time::{Duration, Instant};
+/// The native allocator, as in the CLI (Cargo.toml says why).
+#[cfg(not(target_arch = "wasm32"))]
+#[global_allocator]
+static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
 
 use damperlab::catalog::generated_chain;
 use damperlab::model::Model;
 use damperlab::solver::{Assembly, band, symeig};
 
-/// The median over 7 samples of the mean time per call (ms), each sample as many calls as fill
-/// about 20 ms.
-fn median_ms<R>(mut f: impl FnMut() -> R) -> f64 {
-    let t = Instant::now();
-    std::hint::black_box(f());
-    let once = t.elapsed().max(Duration::from_micros(1)).as_secs_f64();
-    let calls = ((0.02 / once) as usize).max(1);
-    let mut samples: Vec<f64> = (0..7)
-        .map(|_| {
-            let t = Instant::now();
-            for _ in 0..calls {
-                std::hint::black_box(f());
-            }
-            t.elapsed().as_secs_f64() * 1e3 / calls as f64
-        })
-        .collect();
-    samples.sort_by(f64::total_cmp);
-    samples[samples.len() / 2]
-}
+#[path = "support/clock.rs"]
+mod clock;
+use clock::median_ms;
 
 fn main() {
     let sizes: Vec<usize> = std::env::args()
