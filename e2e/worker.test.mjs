@@ -96,6 +96,8 @@ test("the 500-body chain: analysed in the worker, input answered meanwhile, a ne
   const ms = await page.evaluate(() => window.__damperlab.lastWorkerMs);
   console.log(`500-body chain: the worker's analysis took ${(ms / 1000).toFixed(1)} s`);
   assert.equal(await page.evaluate(() => window.__damperlab.workerAnalyses), 1);
+  // Rayleigh damping is exact from the modes: one message, no first results before it.
+  assert.equal(await page.evaluate(() => window.__damperlab.workerPartials || 0), 0);
   await page.waitForSelector('#modes-table[aria-busy="false"]', { timeout: 30000 });
   assert.equal(await page.$$eval("#modes-table tbody tr", (r) => r.length), 1500);
   const arrival = await page.evaluate(() => [...window.__longTasks]);

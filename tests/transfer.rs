@@ -21,6 +21,10 @@ fn analysed(model: &Model, quantity: Quantity) -> Transfer {
     }
 }
 
+fn encoded(t: &Transfer) -> Vec<f64> {
+    encode(&t.modes, t.poles.as_ref(), t.response.as_ref())
+}
+
 fn same(a: &Transfer, b: &Transfer) {
     let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
     assert_eq!(bits(&a.modes.omega), bits(&b.modes.omega));
@@ -61,7 +65,7 @@ fn chains_with_and_without_dashpots_round_trip() {
         let model = Model::check(&generated_chain(bodies, dashpots)).unwrap();
         let t = analysed(&model, quantity);
         assert_eq!(t.poles.as_ref().unwrap().coupled.is_empty(), !dashpots);
-        same(&t, &decode(&encode(&t)).unwrap());
+        same(&t, &decode(&encoded(&t)).unwrap());
     }
 }
 
@@ -71,7 +75,7 @@ fn built_in_models_and_a_floating_model_round_trip() {
     for entry in damperlab::catalog::MODELS {
         let (_, model) = damperlab::catalog::load(entry.slug).unwrap();
         let t = analysed(&model, Quantity::Displacement);
-        same(&t, &decode(&encode(&t)).unwrap());
+        same(&t, &decode(&encoded(&t)).unwrap());
     }
     // Two guided bodies joined by a spring and nothing else: one rigid-body mode.
     let json = r#"{"format": "damperlab-model", "version": 1, "bodies": [
@@ -82,7 +86,7 @@ fn built_in_models_and_a_floating_model_round_trip() {
     let (_, model) = Model::from_json(json).unwrap();
     let t = analysed(&model, Quantity::Displacement);
     assert_eq!(t.modes.rigid_count(), 1);
-    same(&t, &decode(&encode(&t)).unwrap());
+    same(&t, &decode(&encoded(&t)).unwrap());
 }
 
 #[test]
@@ -92,14 +96,14 @@ fn no_modes_no_poles_no_response() {
     let mut t = analysed(&model, Quantity::Displacement);
     t.poles = None;
     t.response = None;
-    same(&t, &decode(&encode(&t)).unwrap());
+    same(&t, &decode(&encoded(&t)).unwrap());
 }
 
 #[test]
 #[wasm_bindgen_test]
 fn anything_else_is_refused() {
     let model = Model::check(&generated_chain(4, true)).unwrap();
-    let data = encode(&analysed(&model, Quantity::Displacement));
+    let data = encoded(&analysed(&model, Quantity::Displacement));
     assert!(decode(&[]).is_none());
     assert!(decode(&data[1..]).is_none(), "without its mark");
     assert!(decode(&data[..data.len() - 1]).is_none(), "cut short");

@@ -3,7 +3,7 @@
 // URLs (hashed by the build) in each message; the bin's main() does nothing here (no window).
 let module;
 self.onmessage = async (event) => {
-  const { glue, wasm, id, model, quantity, poles_follow } = event.data;
+  const { glue, wasm, id, model, quantity } = event.data;
   try {
     if (!module) {
       module = import(glue).then(async (m) => {
@@ -13,11 +13,8 @@ self.onmessage = async (event) => {
     }
     const m = await module;
     // With dashpots, first the results without the damped poles (the long part), then all.
-    if (poles_follow) {
-      const first = new Float64Array(m.analyse_model(model, quantity, false));
-      self.postMessage({ id, result: first, partial: true }, [first.buffer]);
-    }
-    const result = new Float64Array(m.analyse_model(model, quantity, true));
+    const first = (partial) => self.postMessage({ id, result: partial, partial: true }, [partial.buffer]);
+    const result = new Float64Array(m.analyse_model(model, quantity, first));
     self.postMessage({ id, result }, [result.buffer]);
   } catch (e) {
     self.postMessage({ id, error: String((e && e.message) || e) });

@@ -23,14 +23,19 @@ fn main() {
 }
 
 /// The worker's analysis of a model (format-v1 JSON) for the response quantity `quantity`
-/// (0 displacement, 1 velocity, 2 acceleration): see `damperlab::ui::worker::analyse`.
+/// (0 displacement, 1 velocity, 2 acceleration): see `damperlab::ui::worker::analyse`, whose
+/// first results (with dashpots, before the damped poles) go to `first` as a `Float64Array`.
 #[cfg(target_arch = "wasm32")]
 #[wasm_bindgen::prelude::wasm_bindgen]
 pub fn analyse_model(
     model: &str,
     quantity: u32,
-    exact: bool,
+    first: &js_sys::Function,
 ) -> Result<Vec<f64>, wasm_bindgen::JsError> {
-    damperlab::ui::worker::analyse(model, quantity, exact)
+    let first = |data: Vec<f64>| {
+        let array = js_sys::Float64Array::from(data.as_slice());
+        let _ = first.call1(&wasm_bindgen::JsValue::NULL, &array);
+    };
+    damperlab::ui::worker::analyse(model, quantity, &first)
         .map_err(|e| wasm_bindgen::JsError::new(&e))
 }

@@ -70,8 +70,8 @@ pub fn symmetric_eigen(a: &[f64], n: usize, b: usize) -> Option<(Vec<f64>, Vec<f
         return None;
     }
     let b = b.min(n.saturating_sub(1));
-    if b == 0 {
-        // A diagonal: its entries in order, with the unit vectors.
+    if b == 0 || a.iter().all(|&x| x == 0.0) {
+        // A diagonal (or zero): its entries in order, with the unit vectors.
         let diagonal: Vec<f64> = (0..n).map(|i| a[i * n + i]).collect();
         let order = crate::sort::ascending(&diagonal);
         let mut vectors = vec![0.0; n * n];
@@ -82,13 +82,6 @@ pub fn symmetric_eigen(a: &[f64], n: usize, b: usize) -> Option<(Vec<f64>, Vec<f
     }
     let mut band = Band::from_dense(a, n, b);
     let norm = band.norm();
-    if norm == 0.0 {
-        let mut vectors = vec![0.0; n * n];
-        for i in 0..n {
-            vectors[i * n + i] = 1.0;
-        }
-        return Some((vec![0.0; n], vectors));
-    }
     // Scaled by a power of two to ‖A‖₁ ≈ 1, exactly (the rounding is the unscaled matrix's), so
     // that the inverse iteration's sizes, about 1 / (ε ‖A‖), stay in range at any scale.
     let scale = 2f64.powi((-norm.log2().round()).clamp(-1000.0, 1000.0) as i32);
@@ -217,7 +210,7 @@ impl Band {
     }
 
     /// An eigenvector for each of `values` (ascending), by inverse iteration: the columns of the
-    /// result, column-major. `None` if a vector does not reach its residual bound or a cluster
+    /// result, column-major. `None` if a vector does not reach its residual bound or a window
     /// exceeds [`MAX_WINDOW`].
     fn inverse_iteration(&self, values: &[f64], norm: f64) -> Option<Vec<f64>> {
         let n = self.n;
@@ -263,12 +256,12 @@ impl Band {
                 *v = (r >> 11) as f64 / (1u64 << 52) as f64 - 1.0;
             }
             let (before, rest) = vectors.split_at_mut(j * n);
-            let cluster = &before[start * n..];
+            let window = &before[start * n..];
             let mut settled = 0;
             for _ in 0..MAX_ITERATIONS {
                 lu.solve(&mut x);
                 for _ in 0..2 {
-                    for v in cluster.chunks_exact(n) {
+                    for v in window.chunks_exact(n) {
                         let dot: f64 = v.iter().zip(&x).map(|(a, b)| a * b).sum();
                         for (x, v) in x.iter_mut().zip(v) {
                             *x -= dot * v;

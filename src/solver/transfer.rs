@@ -25,9 +25,8 @@ pub struct Transfer {
 /// Marks the start of the array, so that something else is not read as results.
 const MAGIC: f64 = 5_183_214.0;
 
-/// `t` as one flat array.
-pub fn encode(t: &Transfer) -> Vec<f64> {
-    let m = &t.modes;
+/// The results as one flat array, which [`decode`] reads back as a [`Transfer`].
+pub fn encode(m: &Modes, poles: Option<&DampedPoles>, response: Option<&Response>) -> Vec<f64> {
     let n = m.len();
     let mut out = Vec::with_capacity(16 + n * n + 10 * n);
     out.push(MAGIC);
@@ -45,7 +44,7 @@ pub fn encode(t: &Transfer) -> Vec<f64> {
     }
     out.push(flag(m.proportional));
     out.push(flag(m.damping_is_exact()));
-    match &t.poles {
+    match poles {
         None => out.push(0.0),
         Some(p) => {
             out.push(1.0);
@@ -60,7 +59,7 @@ pub fn encode(t: &Transfer) -> Vec<f64> {
             indices(&mut out, &p.overdamped);
         }
     }
-    match &t.response {
+    match response {
         None => out.push(0.0),
         Some(r) => {
             out.push(1.0);

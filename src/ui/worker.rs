@@ -21,8 +21,8 @@ use yew::prelude::*;
 use super::results::{Computed, compute};
 use crate::doc::{AppState, chart_probes};
 use crate::model::Model;
-use crate::solver::transfer::{self, Transfer};
-use crate::solver::{Analysis, Assembly, Method, Quantity, sweep_frequencies};
+use crate::solver::transfer;
+use crate::solver::{Analysis, Assembly, Method, Quantity, Response, sweep_frequencies};
 
 /// The largest models analysed on the main thread, in DOFs, with proportional damping and
 /// with dashpots. Above them an analysis is expected to take more than about 50 ms in the
@@ -84,12 +84,13 @@ fn now() -> f64 {
 }
 
 /// The worker's side: the analysis of the model in `json`, then the times it took (ms), as one
-/// array: `[analysis ms, response ms, transfer…]`. `exact`: the full analysis (modes, damped
-/// poles, and the chart's response over the sweep refined around them); else without the
-/// damped poles (each mode's damping estimated, as the page's first drawing of a small model
-/// has it), which with dashpots is sent first: the poles of a large model take most of the
-/// time (the 200-body chain's 1200 of them about 40 s, its modes and response a few).
-pub fn analyse(json: &str, quantity: u32, exact: bool) -> Result<Vec<f64>, String> {
+/// array: `[analysis ms, response ms, transfer…]`: the modes, the damped poles, and the chart's
+/// response over the sweep refined around them. With dashpots, `first` gets the same array
+/// without the damped poles (each mode's damping estimated, as the page's first drawing of a
+/// small model has it) before they are computed on the same analysis: the poles of a large
+/// model take most of the time (the 200-body chain's 1200 of them about 40 s, its modes and
+/// response a few).
+pub fn analyse(json: &str, quantity: u32, first: &dyn Fn(Vec<f64>)) -> Result<Vec<f64>, String> {
     let (_, model) = Model::from_json(json).map_err(|e| e.to_string())?;
     let quantity = match quantity {
         1 => Quantity::Velocity,
@@ -97,29 +98,38 @@ pub fn analyse(json: &str, quantity: u32, exact: bool) -> Result<Vec<f64>, Strin
         _ => Quantity::Displacement,
     };
     let start = now();
-    let analysis = if exact {
-        Analysis::new(&model)
-    } else {
-        Analysis::for_response(&model)
+    let mut analysis = Analysis::for_response(&model).map_err(|e| e.to_string())?;
+    let mut analysis_ms = now() - start;
+    let rows = analysis
+        .assembly
+        .probe_matrix(&model, &chart_probes(&model));
+    let respond = |analysis: &Analysis| {
+        let start = now();
+        let response = (!analysis.assembly.is_empty()).then(|| {
+            let frequencies =
+                sweep_frequencies(&model.sweep, &analysis.modes, analysis.poles.as_ref());
+            analysis.response_at(&model, Some(&rows), &frequencies, quantity, Method::Auto)
+        });
+        (response, now() - start)
+    };
+    let encode = |analysis: &Analysis, times: [f64; 2], response: Option<Response>| {
+        let mut out = times.to_vec();
+        out.extend(transfer::encode(
+            &analysis.modes,
+            analysis.poles.as_ref(),
+            response.as_ref(),
+        ));
+        out
+    };
+    if analysis.poles.is_none() {
+        let (response, response_ms) = respond(&analysis);
+        first(encode(&analysis, [analysis_ms, response_ms], response));
+        let start = now();
+        analysis.complete().map_err(|e| e.to_string())?;
+        analysis_ms += now() - start;
     }
-    .map_err(|e| e.to_string())?;
-    let analysis_ms = now() - start;
-    let start = now();
-    let response = (!analysis.assembly.is_empty()).then(|| {
-        let rows = analysis
-            .assembly
-            .probe_matrix(&model, &chart_probes(&model));
-        let frequencies = sweep_frequencies(&model.sweep, &analysis.modes, analysis.poles.as_ref());
-        analysis.response_at(&model, Some(&rows), &frequencies, quantity, Method::Auto)
-    });
-    let response_ms = now() - start;
-    let mut out = vec![analysis_ms, response_ms];
-    out.extend(transfer::encode(&Transfer {
-        modes: analysis.modes,
-        poles: analysis.poles,
-        response,
-    }));
-    Ok(out)
+    let (response, response_ms) = respond(&analysis);
+    Ok(encode(&analysis, [analysis_ms, response_ms], response))
 }
 
 /// The main thread's side: the [`Computed`] of `state` from the worker's array (`partial`: the
@@ -241,7 +251,6 @@ impl Analyser {
         self.requests.set(id);
         self.running.set(Some(id));
         let (json, quantity) = (state.file.to_json(), quantity_code(state.view.quantity));
-        let poles_follow = !state.model.dashpots.is_empty();
         let this = Rc::downgrade(self);
         let started = now();
         // The results of request `id`, or why there are none (then the worker is ended, so that
@@ -305,8 +314,6 @@ impl Analyser {
             ("id", JsValue::from_f64(id as f64)),
             ("model", JsValue::from_str(&json)),
             ("quantity", JsValue::from_f64(quantity as f64)),
-            // With dashpots the results come in two messages: without, then with the poles.
-            ("poles_follow", JsValue::from_bool(poles_follow)),
         ] {
             let _ = js_sys::Reflect::set(&message, &JsValue::from_str(k), &v);
         }
