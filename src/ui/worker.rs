@@ -40,15 +40,15 @@ pub fn dofs(model: &Model) -> usize {
 /// About how long the page's analysis of `model` takes (s), for the note while it runs: it
 /// grows as n³, from the page's figures on this project's 2-core machine (with Rayleigh
 /// damping 1500 DOFs in about 3 to 8 s densely; the 500-body chain takes 1.2 s through the
-/// banded eigensolver, so this bound is high for chains; with dashpots the 100-body chain,
-/// 300 DOFs, in about 3 s, and the 500-body one in 6 to 8 minutes: its 3000 damped poles,
-/// which since the worker sends its results twice is the wait for the exact damping).
+/// banded eigensolver, so this bound is high for chains; with dashpots, to the exact damping,
+/// which since the worker sends its results twice is the wait for its damped poles: the
+/// 100-body chain, 300 DOFs, in about 4 s, the 200-body one in 34 to 65 s on a busy host).
 pub fn expected_seconds(model: &Model) -> f64 {
     let n = dofs(model) as f64;
     if model.dashpots.is_empty() {
         8.0 * (n / 1500.0).powi(3)
     } else {
-        3.0 * (n / 300.0).powi(3)
+        4.0 * (n / 300.0).powi(3)
     }
 }
 
@@ -124,10 +124,11 @@ pub fn analyse(json: &str, quantity: u32, first: &dyn Fn(Vec<f64>)) -> Result<Ve
     if analysis.poles.is_none() {
         let (response, response_ms) = respond(&analysis);
         first(encode(&analysis, [analysis_ms, response_ms], response));
-        let start = now();
-        analysis.complete().map_err(|e| e.to_string())?;
-        analysis_ms += now() - start;
     }
+    // Then as `Analysis::new` has it (with proportional damping, no poles to find).
+    let start = now();
+    analysis.complete().map_err(|e| e.to_string())?;
+    analysis_ms += now() - start;
     let (response, response_ms) = respond(&analysis);
     Ok(encode(&analysis, [analysis_ms, response_ms], response))
 }
