@@ -117,3 +117,36 @@ fn anything_else_is_refused() {
     fraction[1] = 2.5;
     assert!(decode(&fraction).is_none(), "a count that is no count");
 }
+
+/// The page's worker (`damperlab::ui::worker::analyse`) sends what `Analysis::new` and the
+/// sweep give, bit for bit; first results, without the damped poles, come only while those
+/// are still to be found (dashpots), and then once.
+#[cfg(target_arch = "wasm32")]
+#[wasm_bindgen_test]
+fn the_workers_results_are_the_analysis_and_its_first_ones_come_with_dashpots_only() {
+    use std::cell::RefCell;
+    for dashpots in [false, true] {
+        let file = generated_chain(4, dashpots);
+        let model = Model::check(&file).unwrap();
+        let firsts = RefCell::new(Vec::new());
+        let last =
+            damperlab::ui::worker::analyse(&file.to_json(), 1, &|d| firsts.borrow_mut().push(d))
+                .unwrap();
+        let expected = analysed(&model, Quantity::Velocity);
+        same(&expected, &decode(&last[2..]).unwrap());
+        let firsts = firsts.into_inner();
+        assert_eq!(firsts.len(), usize::from(dashpots));
+        if let Some(first) = firsts.first() {
+            let first = decode(&first[2..]).unwrap();
+            assert!(first.poles.is_none());
+            assert!(!first.modes.damping_is_exact());
+            let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+            assert_eq!(bits(&first.modes.omega), bits(&expected.modes.omega));
+            let response = first.response.expect("the first results' response");
+            assert_eq!(
+                response.values.len(),
+                expected.response.unwrap().values.len()
+            );
+        }
+    }
+}

@@ -14,7 +14,8 @@ self.onmessage = async (event) => {
     const m = await module;
     // With dashpots, first the results without the damped poles (the long part), then all.
     const first = (partial) => self.postMessage({ id, result: partial, partial: true }, [partial.buffer]);
-    const result = new Float64Array(m.analyse_model(model, quantity, first));
+    // A Float64Array already (the glue copies the module's Vec<f64> out of its memory).
+    const result = m.analyse_model(model, quantity, first);
     self.postMessage({ id, result }, [result.buffer]);
   } catch (e) {
     self.postMessage({ id, error: String((e && e.message) || e) });

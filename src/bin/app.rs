@@ -34,6 +34,8 @@ pub fn analyse_model(
 ) -> Result<Vec<f64>, wasm_bindgen::JsError> {
     let first = |data: Vec<f64>| {
         let array = js_sys::Float64Array::from(data.as_slice());
+        // Only www/worker.js's postMessage, which takes a typed array; should it throw, the
+        // page still gets the final results, and the worker's own errors reach it.
         let _ = first.call1(&wasm_bindgen::JsValue::NULL, &array);
     };
     damperlab::ui::worker::analyse(model, quantity, &first)

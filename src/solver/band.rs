@@ -70,7 +70,9 @@ pub fn symmetric_eigen(a: &[f64], n: usize, b: usize) -> Option<(Vec<f64>, Vec<f
         return None;
     }
     let b = b.min(n.saturating_sub(1));
-    if b == 0 || a.iter().all(|&x| x == 0.0) {
+    let mut band = Band::from_dense(a, n, b);
+    let norm = band.norm();
+    if b == 0 || norm == 0.0 {
         // A diagonal (or zero): its entries in order, with the unit vectors.
         let diagonal: Vec<f64> = (0..n).map(|i| a[i * n + i]).collect();
         let order = crate::sort::ascending(&diagonal);
@@ -80,8 +82,6 @@ pub fn symmetric_eigen(a: &[f64], n: usize, b: usize) -> Option<(Vec<f64>, Vec<f
         }
         return Some((order.iter().map(|&i| diagonal[i]).collect(), vectors));
     }
-    let mut band = Band::from_dense(a, n, b);
-    let norm = band.norm();
     // Scaled by a power of two to ‖A‖₁ ≈ 1, exactly (the rounding is the unscaled matrix's), so
     // that the inverse iteration's sizes, about 1 / (ε ‖A‖), stay in range at any scale.
     let scale = 2f64.powi((-norm.log2().round()).clamp(-1000.0, 1000.0) as i32);

@@ -1,7 +1,7 @@
 //! The results of an analysis as one flat array of `f64`, for a page that analyses a large
 //! model in a web worker and must hand the modes, the damped poles and the response back to
-//! its main thread (one typed array, moved rather than copied, and no text encoding of a
-//! matrix of millions of numbers).
+//! its main thread (one typed array, transferred to the main thread rather than copied, and
+//! no text encoding of a matrix of millions of numbers).
 //!
 //! The layout is private to this module: [`encode`] writes it, [`decode`] reads it back, and
 //! only the same build does both. Counts and indices are stored as `f64` (exact below 2⁵³);

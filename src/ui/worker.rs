@@ -4,7 +4,8 @@
 //! `.wasm` whose hashed URLs the page's `<link rel="modulepreload">` and `<link rel="preload">`
 //! name — so it costs no extra download; the bin's `main` does nothing there (no window), and
 //! its export `analyse_model` calls [`analyse`]. The results come back as one `Float64Array`
-//! ([`crate::solver::transfer`]), from which the main thread rebuilds the analysis.
+//! ([`crate::solver::transfer`]), from which the main thread rebuilds the analysis; while the
+//! damped poles are still to be found (dashpots acting), two: first without them.
 //!
 //! One analysis runs at a time: a newer edit supersedes the running one (the worker is
 //! terminated and a fresh one started), and while a large model is dragged it is analysed
@@ -40,15 +41,16 @@ pub fn dofs(model: &Model) -> usize {
 /// About how long the page's analysis of `model` takes (s), for the note while it runs: it
 /// grows as n³, from the page's figures on this project's 2-core machine (with Rayleigh
 /// damping 1500 DOFs in about 3 to 8 s densely; the 500-body chain takes 1.2 s through the
-/// banded eigensolver, so this bound is high for chains; with dashpots, to the exact damping,
-/// which since the worker sends its results twice is the wait for its damped poles: the
-/// 100-body chain, 300 DOFs, in about 4 s, the 200-body one in 34 to 65 s on a busy host).
+/// banded eigensolver, so this bound is high for chains). With dashpots it is the wait for the
+/// exact damping, the damped poles, and it is fitted where the note shows (from 20 s): the
+/// 200-body chain, 600 DOFs, took 41, 54 and 34 to 65 s on different days (the 100-body one,
+/// 300 DOFs, about 4 s, for which this says 6).
 pub fn expected_seconds(model: &Model) -> f64 {
     let n = dofs(model) as f64;
     if model.dashpots.is_empty() {
         8.0 * (n / 1500.0).powi(3)
     } else {
-        4.0 * (n / 300.0).powi(3)
+        6.0 * (n / 300.0).powi(3)
     }
 }
 
@@ -84,12 +86,13 @@ fn now() -> f64 {
 }
 
 /// The worker's side: the analysis of the model in `json`, then the times it took (ms), as one
-/// array: `[analysis ms, response ms, transfer…]`: the modes, the damped poles, and the chart's
-/// response over the sweep refined around them. With dashpots, `first` gets the same array
-/// without the damped poles (each mode's damping estimated, as the page's first drawing of a
-/// small model has it) before they are computed on the same analysis: the poles of a large
-/// model take most of the time (the 200-body chain's 1200 of them about 40 s, its modes and
-/// response a few).
+/// array: `[analysis ms, response ms, transfer…]` (the response's time is the sweep's alone):
+/// the modes, the damped poles, and the chart's response over the sweep refined around them.
+/// While the damped poles are still to be found (dashpots acting), `first` gets the same array
+/// without them (each mode's damping estimated, as the page's first drawing of a small model
+/// has it) before they are computed on the same analysis: the poles of a large model take
+/// most of the time (the 200-body chain's 1200 of them 30 to 60 s, its modes and response a
+/// few).
 pub fn analyse(json: &str, quantity: u32, first: &dyn Fn(Vec<f64>)) -> Result<Vec<f64>, String> {
     let (_, model) = Model::from_json(json).map_err(|e| e.to_string())?;
     let quantity = match quantity {
