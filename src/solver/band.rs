@@ -24,6 +24,8 @@
 //! ‖A‖, found from the eigenvalues before any vector), gives `None`, and the caller takes a
 //! dense solver. The band is scaled by a power of two to ‖A‖ ≈ 1 first, so any scale works.
 
+use nalgebra::ComplexField;
+
 /// Each eigenvector is made orthogonal explicitly to those of the eigenvalues less than this
 /// times ‖A‖₁ below its own (LAPACK's `dstein` uses the same 10⁻³).
 pub const CLUSTER: f64 = 1e-3;
@@ -110,6 +112,12 @@ impl Band {
             a[j * w..j * w + rows].copy_from_slice(&dense[j * n + j..j * n + j + rows]);
         }
         Band { n, b, a }
+    }
+
+    /// Entry `(i, j)`, `|i − j| ≤ b`.
+    fn entry(&self, i: usize, j: usize) -> f64 {
+        let (lo, hi) = if i < j { (i, j) } else { (j, i) };
+        self.a[lo * (self.b + 1) + hi - lo]
     }
 
     /// ‖A‖₁, the largest column sum of magnitudes, which bounds every |λ|.
@@ -215,7 +223,7 @@ impl Band {
     fn inverse_iteration(&self, values: &[f64], norm: f64) -> Option<Vec<f64>> {
         let n = self.n;
         let mut vectors = vec![0.0; n * n];
-        let mut lu = BandLu::new(n, self.b);
+        let mut lu = BandLu::<f64>::new(n, self.b);
         // The iteration stops once its residual estimate is below `tol`; a vector is accepted
         // at a residual below `accept` (a dense solver's is a few ε ‖A‖).
         let tol = 4.0 * (n as f64).sqrt() * f64::EPSILON * norm;
@@ -246,7 +254,8 @@ impl Band {
                 // Equal shifts would give the same factors: keep them apart (as `dstein`).
                 lambda.max(shift + 10.0 * f64::EPSILON * lambda.abs())
             };
-            lu.factor(self, shift, f64::EPSILON * norm);
+            lu.load(|i, j| self.entry(i, j) - if i == j { shift } else { 0.0 });
+            lu.factor(f64::EPSILON * norm);
             for v in x.iter_mut() {
                 // xorshift64*, entries in [−1, 1).
                 seed ^= seed >> 12;
@@ -295,53 +304,73 @@ impl Band {
     }
 }
 
-/// The LU factors, with partial pivoting, of a band `A − σ I`: row i's entries at columns
-/// `i − b ..= i + 2b` (the pivoting widens the upper band to 2b) at `u[i (3b + 1) + j + b − i]`,
-/// the multipliers in place of the entries they eliminated (LINPACK's order: each step's row
-/// exchange applied before its elimination, also when solving).
-struct BandLu {
+/// The LU factors, with partial pivoting, of an `n × n` matrix of half-bandwidth b: real, for
+/// the inverse iteration's `A − σ I`, or complex, for the harmonic sweep's `K − ω²M + iωC`
+/// ([`super::harmonic`]). Row i's entries at columns `i − b ..= i + 2b` (the pivoting widens
+/// the upper band to 2b) at `u[i (3b + 1) + j + b − i]`, the multipliers in place of the
+/// entries they eliminated (LINPACK's order: each step's row exchange applied before its
+/// elimination, also when solving). The pivot is the entry of largest `|re| + |im|` (LAPACK's
+/// `cabs1`).
+pub(crate) struct BandLu<T> {
     n: usize,
     b: usize,
-    u: Vec<f64>,
+    u: Vec<T>,
     pivot: Vec<usize>,
 }
 
-impl BandLu {
-    fn new(n: usize, b: usize) -> BandLu {
+impl<T: ComplexField<RealField = f64> + Copy> BandLu<T> {
+    pub(crate) fn new(n: usize, b: usize) -> BandLu<T> {
         BandLu {
             n,
             b,
-            u: vec![0.0; n * (3 * b + 1)],
+            u: vec![T::zero(); n * (3 * b + 1)],
             pivot: vec![0; n],
         }
     }
 
-    /// Factors `A − σ I`, each pivot at least `tiny` in size (an exact eigenvalue as the shift
-    /// makes one of them vanish; inverse iteration needs it small, not zero).
-    fn factor(&mut self, a: &Band, sigma: f64, tiny: f64) {
+    /// Sets the matrix to `entry(i, j)` on the band, `|i − j| ≤ b`.
+    pub(crate) fn load(&mut self, mut entry: impl FnMut(usize, usize) -> T) {
         let (n, b) = (self.n, self.b);
-        let w = 3 * b + 1;
-        self.u.fill(0.0);
-        for j in 0..n {
-            // Column j of the lower band is row j's entries right of the diagonal, and (by
-            // symmetry) column j's below it.
-            let column = &a.a[j * (b + 1)..(j + 1) * (b + 1)];
-            for (t, &v) in column.iter().enumerate().take(n - j) {
-                self.u[j * w + b + t] = v;
-                if t > 0 {
-                    self.u[(j + t) * w + b - t] = v;
+        self.load_rows(|i, row| {
+            for (t, v) in row.iter_mut().enumerate() {
+                let j = (i + t).wrapping_sub(b);
+                if j < n {
+                    *v = entry(i, j);
                 }
             }
-            self.u[j * w + b] -= sigma;
+        });
+    }
+
+    /// Sets the matrix row by row: `row(i, r)` writes `r[t]`, the entry of column `i + t − b`
+    /// for `t ≤ 2b` (the others, outside the matrix, are left zero).
+    pub(crate) fn load_rows(&mut self, mut row: impl FnMut(usize, &mut [T])) {
+        let (n, b) = (self.n, self.b);
+        let w = 3 * b + 1;
+        for (i, u) in self.u.chunks_exact_mut(w).enumerate() {
+            u.fill(T::zero());
+            row(i, &mut u[..2 * b + 1]);
+            // Entries past either end of the matrix stay zero whatever was written.
+            u[..b.saturating_sub(i)].fill(T::zero());
+            let last = (n - 1 - i).min(b);
+            u[b + last + 1..].fill(T::zero());
         }
+    }
+
+    /// Factors the loaded matrix in place, each pivot raised to at least `tiny` in size (with
+    /// its sign or phase kept: an exact eigenvalue as the inverse iteration's shift makes one
+    /// of them vanish, and it needs them small, not zero). `false` if a pivot is exactly zero
+    /// (only possible with `tiny = 0`: the matrix is singular to working precision).
+    pub(crate) fn factor(&mut self, tiny: f64) -> bool {
+        let (n, b) = (self.n, self.b);
+        let w = 3 * b + 1;
         for k in 0..n {
             let last = (k + b).min(n - 1);
             let span = (k + 2 * b).min(n - 1) - k;
             // Row i's entry in column k sits at offset k + b − i.
             let mut p = k;
-            let mut big = self.u[k * w + b].abs();
+            let mut big = self.u[k * w + b].norm1();
             for i in k + 1..=last {
-                let v = self.u[i * w + k + b - i].abs();
+                let v = self.u[i * w + k + b - i].norm1();
                 if v > big {
                     (p, big) = (i, v);
                 }
@@ -355,29 +384,37 @@ impl BandLu {
                 row_k.swap_with_slice(&mut lower[from..from + span + 1]);
             }
             let kk = k * w + b;
-            if self.u[kk].abs() < tiny {
-                self.u[kk] = if self.u[kk] < 0.0 { -tiny } else { tiny };
+            if big < tiny {
+                self.u[kk] = if big == 0.0 {
+                    T::from_real(tiny)
+                } else {
+                    self.u[kk] * T::from_real(tiny / big)
+                };
+            } else if big == 0.0 {
+                return false;
             }
-            let pivot = self.u[kk];
+            let inverse = T::one() / self.u[kk];
             let (upper, lower) = self.u.split_at_mut((k + 1) * w);
             let row_k = &upper[kk + 1..kk + 1 + span];
             // Row k + 1 + t holds column k at offset b − 1 − t.
             for (t, row_i) in lower.chunks_exact_mut(w).take(last - k).enumerate() {
                 let at = b - 1 - t;
                 let (l, rest) = row_i[at..=at + span].split_first_mut().unwrap();
-                *l /= pivot;
+                if *l == T::zero() {
+                    continue;
+                }
+                *l *= inverse;
                 let l = *l;
-                if l != 0.0 {
-                    for (x, &y) in rest.iter_mut().zip(row_k) {
-                        *x -= l * y;
-                    }
+                for (x, &y) in rest.iter_mut().zip(row_k) {
+                    *x -= l * y;
                 }
             }
         }
+        true
     }
 
-    /// Solves `(A − σ I) y = x` in place.
-    fn solve(&self, x: &mut [f64]) {
+    /// Solves `A y = x` in place with the factors.
+    pub(crate) fn solve(&self, x: &mut [T]) {
         let (n, b) = (self.n, self.b);
         let w = 3 * b + 1;
         for k in 0..n {
@@ -388,14 +425,17 @@ impl BandLu {
             let xk = x[k];
             // Step k's multipliers: rows k + 1 + t at offset b − 1 − t, w − 1 apart.
             let multipliers = self.u[k * w + b..].iter().step_by(w - 1).skip(1);
-            for (x, l) in x[k + 1..(k + b + 1).min(n)].iter_mut().zip(multipliers) {
+            for (x, &l) in x[k + 1..(k + b + 1).min(n)].iter_mut().zip(multipliers) {
                 *x -= l * xk;
             }
         }
         for k in (0..n).rev() {
             let span = (k + 2 * b).min(n - 1) - k;
             let row = &self.u[k * w + b..k * w + b + span + 1];
-            let sum: f64 = row[1..].iter().zip(&x[k + 1..]).map(|(u, x)| u * x).sum();
+            let mut sum = T::zero();
+            for (&u, &x) in row[1..].iter().zip(&x[k + 1..]) {
+                sum += u * x;
+            }
             x[k] = (x[k] - sum) / row[0];
         }
     }

@@ -22,7 +22,18 @@
 //!   the tests hold the modal route to (and it resolves a response that falls by many decades
 //!   from the load, far above the resonances, where the modal sum cancels); but it works on
 //!   the assembled matrices, so beside a stiff joint it loses the soft springs and dashpots,
-//!   and it is never chosen by itself.
+//!   and as a dense solve it is never chosen by itself.
+//! - **Banded direct**, chosen by `Auto` for a sweep ([`Harmonic::banded_route`]): the same
+//!   scaled system as a band, by a banded LU with partial pivoting at each frequency, for
+//!   models with many dashpots whose DOFs couple only near neighbours (a chain numbered along
+//!   it: half-bandwidth b = 5 for the generated chains). Its order `n b²` per frequency
+//!   replaces the Woodbury correction's `n r²/2` (r = 167 dashpot components at 1500 DOFs: 23
+//!   times the speed on the generated 500-body chain's 1000 frequencies). Only where the assembled matrices
+//!   hold every spring to about the modes' own precision — every elastic ω² at least
+//!   [`RESOLVED`] times the largest, the range in which the symmetric eigensolver is trusted on
+//!   the same matrices. Never at ω = 0, beside the pole of a mode without proportional
+//!   damping (the modal route decides resonances) or, with rigid-body modes, below
+//!   `RESOLVED ω²_max`: those frequencies go to the modal route.
 //!
 //! Velocity is `iωX`, acceleration `−ω²X`; a point P of body j moves by `T_j(P) X_j`.
 //!
@@ -41,7 +52,8 @@
 use nalgebra::{DMatrix, DVector};
 
 use super::assemble::{Assembly, Excitation};
-use super::modes::Modes;
+use super::band::BandLu;
+use super::modes::{Modes, RESOLVED};
 use super::statespace::DashpotModes;
 use crate::model::C64;
 
@@ -106,7 +118,8 @@ impl Quantity {
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Method {
     /// Modal superposition: with the Woodbury correction when the dashpots are few (or none),
-    /// else the whole modal system solved at each frequency.
+    /// else the whole modal system solved at each frequency; a sweep of a banded model with
+    /// many dashpots by the banded direct solve where that costs less (see the module docs).
     Auto,
     /// Modal superposition, with the exact low-rank correction for dashpots.
     Modal,
@@ -220,7 +233,8 @@ pub struct Response {
     pub frequencies_hz: Vec<f64>,
     /// `values[output][frequency]`: the complex amplitude, or `None` at a resonance.
     pub values: Vec<Vec<Option<C64>>>,
-    /// The route used (`Modal` or `Direct`).
+    /// The route used: `Modal`, or `Direct` (the dense solve asked for, or the banded one
+    /// that `Auto` chose; a few frequencies beside a pole then come from the modal route).
     pub method: Method,
 }
 
@@ -243,6 +257,11 @@ pub struct Harmonic<'a> {
     /// `Vᵀ G_c V`, the dashpots' modal damping, for [`Harmonic::modal_dense`] (made once, when
     /// first needed).
     dashpot_damping: std::cell::OnceCell<DMatrix<f64>>,
+    /// `Auto` was asked for: the sweep may take the banded direct route.
+    auto: bool,
+    /// The half-bandwidth of `K − ω²M + iωC` where the banded route may solve it (see
+    /// [`Harmonic::banded_route`]; found once, when a sweep first asks).
+    band: std::cell::OnceCell<Option<usize>>,
 }
 
 impl<'a> Harmonic<'a> {
@@ -265,6 +284,7 @@ impl<'a> Harmonic<'a> {
         // Woodbury costs about r² n per frequency, an LU of the modal system n³/3: `Auto` takes
         // the cheaper; `Modal` is the Woodbury route (the tests hold it to the others).
         let dense = method == Method::Auto && 3 * g.len() * g.len() > n * n;
+        let auto = method == Method::Auto;
         let method = match method {
             Method::Auto => Method::Modal,
             m => m,
@@ -279,6 +299,8 @@ impl<'a> Harmonic<'a> {
             method,
             dense,
             dashpot_damping: std::cell::OnceCell::new(),
+            auto,
+            band: std::cell::OnceCell::new(),
         }
     }
 
@@ -752,10 +774,22 @@ impl<'a> Harmonic<'a> {
             .collect();
         let factor = |col: usize| quantity.factor(omegas[col]);
 
-        if self.method == Method::Direct || self.dense {
+        let band = self.banded_route(m);
+        if self.method == Method::Direct || self.dense || band.is_some() {
+            let mut banded = band.map(|b| Banded::new(self.asm, b));
             let mut values = vec![vec![None; nf]; m];
             for (col, &omega) in omegas.iter().enumerate() {
-                let solution = self.solve(omega, &excitation.at(omega));
+                let f = excitation.at(omega);
+                if let Some(banded) = banded.as_mut()
+                    && self.banded_solve(banded, omega, &f)
+                {
+                    for (o, row) in sparse_rows.iter().enumerate() {
+                        let y: C64 = row.iter().map(|&(k, c)| banded.x[k] * c).sum();
+                        values[o][col] = Some(y * factor(col));
+                    }
+                    continue;
+                }
+                let solution = self.solve(omega, &f);
                 for (o, row) in sparse_rows.iter().enumerate() {
                     values[o][col] = solution.output(row, self.modes).map(|y| y * factor(col));
                 }
@@ -764,7 +798,11 @@ impl<'a> Harmonic<'a> {
                 quantity,
                 frequencies_hz: frequencies_hz.to_vec(),
                 values,
-                method: self.method,
+                method: if band.is_some() {
+                    Method::Direct
+                } else {
+                    self.method
+                },
             };
         }
 
@@ -890,6 +928,77 @@ impl<'a> Harmonic<'a> {
         }
     }
 
+    /// The half-bandwidth b of `K − ω²M + iωC` when an `Auto` sweep of `outputs` outputs is to
+    /// solve it directly at each frequency, as a band: for models with dashpots whose DOFs
+    /// couple only near neighbours (a chain numbered along it), where a banded LU's order
+    /// `n b²` per frequency costs less than the modal route's (the Woodbury correction's
+    /// `n r²/2` for r dashpot components, or the whole modal system's `n³/3`), weighed by
+    /// [`BANDED_SPEED`]. Only where every elastic `ω²` is at least [`RESOLVED`] times the
+    /// largest: there the assembled K and C hold every spring and dashpot to about the
+    /// precision the modes have (the symmetric eigensolver is trusted on the same matrices);
+    /// beside a stiff joint (a wider spread) the sweep stays modal.
+    fn banded_route(&self, outputs: usize) -> Option<usize> {
+        let (n, r) = (self.modes.len(), self.g.len());
+        if !self.auto || r == 0 || n == 0 {
+            return None;
+        }
+        let b = (*self.band.get_or_init(|| {
+            let omega = &self.modes.omega;
+            let top = omega.last().map_or(0.0, |w| w * w);
+            let resolved = (omega.iter().zip(&self.modes.rigid))
+                .all(|(w, &rigid)| rigid || w * w >= RESOLVED * top);
+            resolved.then(|| {
+                let k = super::band::half_bandwidth(self.asm.stiffness.as_slice(), n);
+                k.max(super::band::half_bandwidth(self.asm.damping.as_slice(), n))
+            })
+        }))?;
+        // Flops per frequency (a complex multiply-add is 8).
+        let (nf, rf, bf, mf) = (n as f64, r as f64, b as f64, outputs as f64);
+        let banded = 8.0 * nf * ((bf + 1.0) * (2.0 * bf + 1.0) + 3.0 * bf + 2.0 * bf + 1.0);
+        let modal = if self.dense {
+            8.0 * nf * nf * nf / 3.0
+        } else {
+            4.0 * nf * rf * (rf + 1.0) / 2.0
+                + 16.0 * nf * rf
+                + 8.0 * rf * rf * rf / 3.0
+                + 4.0 * nf * mf
+        };
+        (BANDED_SPEED * banded < modal).then_some(b)
+    }
+
+    /// `(K − ω²M + iωC) x = f` at one frequency as a band, into `banded.x`, its rows and
+    /// columns scaled by `1/sqrt(|K_ii| + ω² m_i + ω |C_ii|)` as in the direct route.
+    /// `false` at ω = 0, beside the pole of a mode without proportional damping (within the
+    /// Woodbury route's tolerance: the modal route decides what is a resonance there), below `RESOLVED ω²_max` in a model with
+    /// rigid-body modes (where the assembled matrix would blur their motion), or where a pivot
+    /// vanishes or the result is not finite: there [`Harmonic::solve`] takes the frequency.
+    fn banded_solve(&self, banded: &mut Banded, omega: f64, f: &DVector<C64>) -> bool {
+        let w2 = omega * omega;
+        let omegas = &self.modes.omega;
+        let top = omegas.last().map_or(0.0, |w| w * w);
+        // The modes within the tolerance of ω, outward from it on both sides; one of them
+        // with so little proportional damping that its z is within the tolerance too is
+        // beside its pole (a mode the dashpots alone damp, or none: a repeated pair may leave
+        // a combination undamped, which the modal route finds).
+        let near = |i: usize| {
+            let (wi2, c) = (omegas[i] * omegas[i], self.c_prop[i]);
+            let bound = WOODBURY_TOLERANCE * wi2.max(w2);
+            ((wi2 - w2).abs() <= bound).then(|| within(C64::new(wi2 - w2, omega * c), bound))
+        };
+        let nearest = omegas.partition_point(|&w| w < omega);
+        let below = (0..nearest).rev().map(near);
+        let above = (nearest..omegas.len()).map(near);
+        let beside_pole = below
+            .map_while(|b| b)
+            .chain(above.map_while(|b| b))
+            .any(|b| b);
+        let held = !self.modes.rigid.iter().any(|&r| r);
+        if omega == 0.0 || beside_pole || !(held || w2 >= RESOLVED * top) {
+            return false;
+        }
+        banded.solve(omega, f)
+    }
+
     /// The Woodbury correction for one block of frequencies `cols`, on the transposed layout
     /// of [`Harmonic::sweep`]: with `U = D⁻¹P` (in `qt`) and `Z = D⁻¹` (in `izt`, coupled
     /// modes only), `S_ab = Σ_i V_ai V_bi Z_i` (`products_t` holds `V_ai V_bi` for a ≤ b) and
@@ -989,6 +1098,84 @@ const FAER_PRODUCT_FROM: usize = 160;
 
 /// Frequencies per block of the modal sweep ([`Harmonic::sweep`]).
 const BLOCK: usize = 64;
+
+/// The banded direct route's matrices and buffers ([`Harmonic::banded_route`]): the bands of
+/// K and C row by row (row i's columns `i − b ..= i + b`, as [`BandLu::load_rows`] takes
+/// them), M's diagonal, and the scaling padded by b zeros at both ends.
+struct Banded {
+    b: usize,
+    k: Vec<f64>,
+    c: Vec<f64>,
+    mass: Vec<f64>,
+    scale: Vec<f64>,
+    lu: BandLu<C64>,
+    x: Vec<C64>,
+}
+
+impl Banded {
+    fn new(asm: &Assembly, b: usize) -> Banded {
+        let n = asm.len();
+        let band = |a: &DMatrix<f64>| -> Vec<f64> {
+            let mut rows = vec![0.0; n * (2 * b + 1)];
+            for (i, row) in rows.chunks_exact_mut(2 * b + 1).enumerate() {
+                for (t, v) in row.iter_mut().enumerate() {
+                    let j = (i + t).wrapping_sub(b);
+                    if j < n {
+                        *v = a[(i, j)];
+                    }
+                }
+            }
+            rows
+        };
+        Banded {
+            b,
+            k: band(&asm.stiffness),
+            c: band(&asm.damping),
+            mass: asm.mass.as_slice().to_vec(),
+            scale: vec![0.0; n + 2 * b],
+            lu: BandLu::new(n, b),
+            x: vec![C64::new(0.0, 0.0); n],
+        }
+    }
+
+    /// The scaled solve of [`Harmonic::banded_solve`], once it is known to apply.
+    fn solve(&mut self, omega: f64, f: &DVector<C64>) -> bool {
+        let (b, w2) = (self.b, omega * omega);
+        let w = 2 * b + 1;
+        for (i, s) in self.scale[b..b + self.mass.len()].iter_mut().enumerate() {
+            let at = i * w + b;
+            let d = self.k[at].abs() + w2 * self.mass[i] + omega * self.c[at].abs();
+            *s = if d > 0.0 { 1.0 / d.sqrt() } else { 1.0 };
+        }
+        let (k, c, mass, scale) = (&self.k, &self.c, &self.mass, &self.scale);
+        self.lu.load_rows(|i, row| {
+            let (k, c) = (&k[i * w..(i + 1) * w], &c[i * w..(i + 1) * w]);
+            let si = scale[b + i];
+            for (t, v) in row.iter_mut().enumerate() {
+                // Column i + t − b's scale sits at i + t (zero off the matrix's ends).
+                *v = C64::new(k[t], omega * c[t]) * (si * scale[i + t]);
+            }
+            row[b] -= C64::new(w2 * mass[i] * si * si, 0.0);
+        });
+        if !self.lu.factor(0.0) {
+            return false;
+        }
+        let scale = &self.scale[b..];
+        for ((x, f), s) in self.x.iter_mut().zip(f.iter()).zip(scale) {
+            *x = f * *s;
+        }
+        self.lu.solve(&mut self.x);
+        for (x, s) in self.x.iter_mut().zip(scale) {
+            *x *= *s;
+        }
+        self.x.iter().all(|c| c.re.is_finite() && c.im.is_finite())
+    }
+}
+
+/// How many times a flop of the banded direct solve ([`Harmonic::banded_route`]) costs one of
+/// the modal route's, which is mostly matrix products: measured on the generated chains with
+/// dashpots (`cargo run --release --example split`).
+const BANDED_SPEED: f64 = 5.0;
 
 /// The buffers of one block of the modal sweep, `block` frequencies, each matrix with the
 /// real parts in its first `block` rows and the imaginary parts in the next.
