@@ -6,9 +6,12 @@ import { test, before, after } from "node:test";
 import assert from "node:assert/strict";
 import { execFileSync } from "node:child_process";
 import { ROOT, serve, browser, open, mouseDrag, tableFrequencies, cli, sig4 } from "./harness.mjs";
-import { mkdtempSync, writeFileSync } from "node:fs";
+import { mkdirSync, mkdtempSync, writeFileSync } from "node:fs";
 import { join } from "node:path";
 import { tmpdir } from "node:os";
+
+const SHOTS = process.env.SHOTS || join(ROOT, "e2e", "screenshots");
+mkdirSync(SHOTS, { recursive: true });
 
 const median = (xs) => { const s = [...xs].sort((a, b) => a - b); return s[Math.floor(s.length / 2)]; };
 
@@ -120,6 +123,40 @@ test("the 500-body chain: analysed in the worker, input answered meanwhile, a ne
   await page.waitForTimeout(500);
   const methodTask = await page.evaluate(() => Math.max(0, ...window.__longTasks));
   console.log(`500-body chain: opening the Method view, longest task ${methodTask.toFixed(0)} ms`);
+  assert.deepEqual(errors, []);
+});
+
+test("the 500-body chain with dashpots: its frequencies and response within seconds, the damping after, input answered meanwhile", async () => {
+  const { page, errors } = await open(context, server.url);
+  await recordInput(page);
+  const t0 = Date.now();
+  await page.setInputFiles("#open-file", { name: "chain-500d.json", mimeType: "application/json", buffer: chain(500, true) });
+  // Its first results by the banded direct sweep (about 6 s on a quiet machine; 101 s by the
+  // Woodbury correction before).
+  await page.waitForFunction(() => (window.__damperlab.workerPartials || 0) >= 1, null, { timeout: 300000 });
+  const first = await page.evaluate(() => window.__damperlab.lastWorkerPartialMs);
+  console.log(`500-body chain with dashpots (1500 DOF): first results after ${(first / 1000).toFixed(1)} s (${((Date.now() - t0) / 1000).toFixed(1)} s from the file's choice)`);
+  assert.ok(await page.isVisible("#damping-follows"), "no note that the damping follows");
+  assert.equal(await page.evaluate(() => window.__damperlab.workerAnalyses || 0), 0, "the damped poles took seconds?");
+  // Every mode's row (the table stays `aria-busy` until the exact damping is there too).
+  await page.waitForFunction(() => document.querySelectorAll("#modes-table tbody tr").length === 1500, null, { timeout: 60000 });
+  assert.equal(await page.getAttribute("#modes-table", "aria-busy"), "true");
+  // The response is drawn: the chart's cursor reads an amplitude.
+  const reading = await page.$eval("#chart-canvas", (c) => c.getAttribute("aria-valuetext"));
+  assert.match(reading, /Hz, .* \d[\d.]* (m|mm|µm|nm)\b/, `the chart reads ${reading}`);
+  await page.screenshot({ path: join(SHOTS, "worker-500-dashpots-first.png") });
+  // Input while the damped poles are computed and the mode animates (a figure: the frames of
+  // 500 bodies take 50-130 ms here, most of it the canvas's commit in headless Chromium).
+  await page.evaluate(() => { window.__delays = []; });
+  await page.locator("#model-canvas").focus();
+  await pressKeys(page, 6, "#damping-follows");
+  const delays = await page.evaluate(() => window.__delays);
+  console.log(`500-body chain with dashpots: input delay while its damped poles are computed and its mode animates, median ${median(delays).toFixed(1)} ms, max ${Math.max(...delays).toFixed(1)} ms over ${delays.length} keys`);
+  assert.ok(delays.length >= 2, `${delays.length} key events arrived`);
+  // Another model supersedes the poles' long wait: the note goes, the worker is ended.
+  await page.selectOption("#model-select", "sdof");
+  await page.waitForSelector("#damping-follows", { state: "detached", timeout: 10000 });
+  await page.waitForFunction(() => document.querySelectorAll("#modes-table tbody tr").length === 1, null, { timeout: 10000 });
   assert.deepEqual(errors, []);
 });
 

@@ -25,8 +25,12 @@ fn encoded(t: &Transfer) -> Vec<f64> {
     encode(&t.modes, t.poles.as_ref(), t.response.as_ref())
 }
 
+/// The bit patterns of `v`, for an exact comparison (a NaN equals itself, 0 and −0 differ).
+fn bits(v: &[f64]) -> Vec<u64> {
+    v.iter().map(|x| x.to_bits()).collect()
+}
+
 fn same(a: &Transfer, b: &Transfer) {
-    let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
     assert_eq!(bits(&a.modes.omega), bits(&b.modes.omega));
     assert_eq!(
         bits(a.modes.shapes.as_slice()),
@@ -140,7 +144,6 @@ fn the_workers_results_are_the_analysis_and_its_first_ones_come_with_dashpots_on
             let first = decode(&first[2..]).unwrap();
             assert!(first.poles.is_none());
             assert!(!first.modes.damping_is_exact());
-            let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
             assert_eq!(bits(&first.modes.omega), bits(&expected.modes.omega));
             let response = first.response.expect("the first results' response");
             assert_eq!(
