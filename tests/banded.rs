@@ -10,7 +10,8 @@ mod common;
 
 use common::model;
 use damperlab::model::C64;
-use damperlab::solver::{Analysis, Method, Quantity, Response};
+use damperlab::model::Model;
+use damperlab::solver::{Analysis, Harmonic, Method, Quantity, Response, sweep_frequencies};
 use std::f64::consts::TAU;
 use wasm_bindgen_test::wasm_bindgen_test;
 
@@ -74,6 +75,19 @@ fn chain(cells: &[Cell], rayleigh: (f64, f64), f_hz: (f64, f64)) -> String {
     )
 }
 
+/// `Method::Auto`'s response of every DOF at `hz`, and how many of those frequencies the
+/// banded route solved (the others it handed to the modal route).
+fn auto(a: &Analysis, m: &Model, hz: &[f64], quantity: Quantity) -> (Response, usize) {
+    let harmonic = Harmonic::new(&a.assembly, &a.modes, Method::Auto);
+    let r = harmonic.sweep(&a.assembly.harmonic_forces(m), None, hz, quantity);
+    (r, harmonic.banded_frequencies())
+}
+
+/// The refined sweep's frequencies.
+fn refined(a: &Analysis, m: &Model) -> Vec<f64> {
+    sweep_frequencies(&m.sweep, &a.modes, a.poles.as_ref())
+}
+
 /// The largest `|x − y|` over `|y|`, and over the output's largest `|y|`, of two sweeps at the
 /// same frequencies; they must agree on where a value is unbounded (`None`).
 fn difference(x: &Response, y: &Response) -> (f64, f64) {
@@ -121,9 +135,16 @@ fn uncoupled_oscillators_from_a_gram_to_a_thousand_tonnes_follow_their_closed_fo
         .collect();
     let m = model(&chain(&cells, (0.0, 0.0), (1.0, 200.0)));
     let a = Analysis::new(&m).unwrap();
-    let r = a.sweep(&m, None, Quantity::Displacement, Method::Auto);
+    let hz = refined(&a, &m);
+    let (r, banded) = auto(&a, &m, &hz, Quantity::Displacement);
     assert_eq!(r.method, Method::Direct, "the banded route");
-    assert!(r.frequencies_hz.len() > 200, "the refined sweep");
+    assert!(hz.len() > 200, "the refined sweep");
+    // Only the points on an undamped frequency (these modes have no Rayleigh damping) go modal.
+    assert!(
+        banded + n >= hz.len() && banded > 0,
+        "{banded} of {} banded",
+        hz.len()
+    );
     let mut worst = 0.0f64;
     for (j, cell) in cells.iter().enumerate() {
         for (f, x) in r.frequencies_hz.iter().zip(&r.values[j]) {
@@ -161,12 +182,15 @@ fn a_linked_chain_with_a_dashpot_on_every_body_agrees_with_the_modal_and_dense_r
         let text = chain(&cells, (0.2 * rate, 2e-4 / rate), (0.1 * rate, 15.0 * rate));
         let m = model(&text);
         let a = Analysis::new(&m).unwrap();
-        let banded = a.sweep(&m, None, Quantity::Displacement, Method::Auto);
+        let hz = refined(&a, &m);
+        let (banded, count) = auto(&a, &m, &hz, Quantity::Displacement);
         assert_eq!(
             banded.method,
             Method::Direct,
             "the banded route at {mass} kg"
         );
+        // Rayleigh damping damps every mode: every frequency is the band's.
+        assert_eq!(count, hz.len(), "{mass} kg");
         let modal = a.sweep(&m, None, Quantity::Displacement, Method::Modal);
         let (pointwise, of_peak) = difference(&banded, &modal);
         assert!(
@@ -185,7 +209,7 @@ fn a_linked_chain_with_a_dashpot_on_every_body_agrees_with_the_modal_and_dense_r
             );
         }
         // Velocity is the same solve times iω.
-        let velocity = a.sweep(&m, None, Quantity::Velocity, Method::Auto);
+        let (velocity, _) = auto(&a, &m, &hz, Quantity::Velocity);
         let pairs = velocity.values[0].iter().zip(&banded.values[0]);
         for (f, (v, x)) in banded.frequencies_hz.iter().zip(pairs) {
             let (v, x) = (v.unwrap(), x.unwrap());
@@ -210,9 +234,10 @@ fn beside_a_stiff_joint_the_sweep_stays_modal() {
         let cells: Vec<Cell> = (0..n).map(|j| cell(j, joint)).collect();
         let m = model(&chain(&cells, (0.0, 0.0), (0.5, 20.0)));
         let a = Analysis::for_response(&m).unwrap();
-        let r = a.response_at(&m, None, &[1.0, 5.0], Quantity::Displacement, Method::Auto);
+        let (r, banded) = auto(&a, &m, &[1.0, 5.0], Quantity::Displacement);
         let expected = if joint { Method::Modal } else { Method::Direct };
         assert_eq!(r.method, expected, "joint {joint}");
+        assert_eq!(banded, if joint { 0 } else { 2 }, "joint {joint}");
     }
 }
 
@@ -237,8 +262,20 @@ fn a_free_chain_is_swept_from_a_microhertz_and_agrees_with_the_modal_route() {
     let hz: Vec<f64> = (0..200)
         .map(|k| 1e-6 * 10f64.powf(k as f64 * 7.3 / 199.0))
         .collect();
-    let banded = a.response_at(&m, None, &hz, Quantity::Displacement, Method::Auto);
+    let (banded, count) = auto(&a, &m, &hz, Quantity::Displacement);
     assert_eq!(banded.method, Method::Direct);
+    // Above RESOLVED ω²_max the band's, below it the modal route's.
+    let top = a.modes.omega.last().unwrap();
+    let above = hz
+        .iter()
+        .filter(|f| (*f * TAU).powi(2) >= 1e-6 * top * top)
+        .count();
+    assert_eq!(count, above);
+    assert!(
+        above > 50 && above < hz.len() - 50,
+        "{above} of {}",
+        hz.len()
+    );
     let modal = a.response_at(&m, None, &hz, Quantity::Displacement, Method::Modal);
     let (pointwise, of_peak) = difference(&banded, &modal);
     // The largest difference is at 1 µHz, where both are modal: the whole modal system (which
@@ -286,8 +323,10 @@ fn undamped_modes_on_their_pole_are_resonances_as_on_the_modal_route() {
     let mut hz: Vec<f64> = (0..100).map(|k| 0.5 + 0.195 * k as f64).collect();
     hz.extend(&undamped);
     hz.sort_by(f64::total_cmp);
-    let banded = a.response_at(&m, None, &hz, Quantity::Displacement, Method::Auto);
+    let (banded, count) = auto(&a, &m, &hz, Quantity::Displacement);
     assert_eq!(banded.method, Method::Direct);
+    // The undamped frequencies go modal, the others are the band's.
+    assert_eq!(count, hz.len() - undamped.len());
     let modal = a.response_at(&m, None, &hz, Quantity::Displacement, Method::Modal);
     let (pointwise, of_peak) = difference(&banded, &modal);
     assert!(
@@ -304,4 +343,35 @@ fn undamped_modes_on_their_pole_are_resonances_as_on_the_modal_route() {
             "the damped chain's first body at {f} Hz"
         );
     }
+}
+
+/// 150 bodies with a dashpot on every fifth (30 dashpots for 150 DOFs: the modal route would
+/// use its Woodbury correction, not the whole modal system), every DOF an output: the band
+/// against the Woodbury sweep.
+#[wasm_bindgen_test(unsupported = test)]
+fn a_long_chain_with_few_dashpots_agrees_with_the_woodbury_sweep() {
+    let n = 150;
+    let cells: Vec<Cell> = (0..n)
+        .map(|j| {
+            let s = 1.0 + 0.37 * ((j * 7 % 11) as f64 / 11.0);
+            Cell {
+                m: 2.0 * s,
+                k: 900.0 * s,
+                c: if j % 5 == 0 { 4.0 } else { 0.0 },
+                link: 1500.0 / s,
+            }
+        })
+        .collect();
+    let m = model(&chain(&cells, (0.2, 2e-4), (0.1, 15.0)));
+    let a = Analysis::new(&m).unwrap();
+    let hz = refined(&a, &m);
+    let (banded, count) = auto(&a, &m, &hz, Quantity::Displacement);
+    assert_eq!(banded.method, Method::Direct);
+    assert_eq!(count, hz.len());
+    let modal = a.response_at(&m, None, &hz, Quantity::Displacement, Method::Modal);
+    let (pointwise, of_peak) = difference(&banded, &modal);
+    assert!(
+        pointwise < 1e-9 && of_peak < 1e-12,
+        "{pointwise:e} ({of_peak:e} of the peak)"
+    );
 }

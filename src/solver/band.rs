@@ -511,6 +511,56 @@ mod tests {
         assert!((dot.abs() - 1.0).abs() < 1e-12, "{dot}");
     }
 
+    /// The complex banded LU (the harmonic sweep's) against nalgebra's dense LU: general
+    /// complex band matrices (not symmetric), one with a zero diagonal (pivoting needed, b > 0) and
+    /// one with entries of 1e-9, from 1 × 1 to 30 × 30 and b = 0 to 8 (b ≥ n too), the
+    /// storage reloaded over the previous matrix; and an exactly singular one refused.
+    #[wasm_bindgen_test(unsupported = test)]
+    fn the_complex_banded_lu_solves_as_the_dense_one() {
+        use crate::model::C64;
+        let mut rng = crate::test_rng::Xorshift::new(0xb1d);
+        for (n, b) in [(1, 0), (2, 1), (7, 3), (30, 5), (12, 8), (4, 8), (30, 0)] {
+            let mut lu = BandLu::<C64>::new(n, b.min(n.saturating_sub(1)));
+            for case in 0..3 {
+                let mut a = nalgebra::DMatrix::from_element(n, n, C64::new(0.0, 0.0));
+                for i in 0..n {
+                    for j in i.saturating_sub(b)..(i + b + 1).min(n) {
+                        let scale = if case == 2 { 1e-9 } else { 1.0 };
+                        let diagonal = if case == 1 && i == j && b > 0 {
+                            0.0
+                        } else {
+                            1.0
+                        };
+                        a[(i, j)] = C64::new(rng.unit() - 0.5, rng.unit() - 0.5) * scale * diagonal;
+                    }
+                }
+                let x: Vec<C64> = (0..n)
+                    .map(|_| C64::new(rng.unit(), rng.unit() - 0.5))
+                    .collect();
+                lu.load(|i, j| a[(i, j)]);
+                assert!(lu.factor(0.0), "n {n}, b {b}, case {case}: a zero pivot");
+                let mut y = x.clone();
+                lu.solve(&mut y);
+                let dense = a
+                    .clone()
+                    .lu()
+                    .solve(&nalgebra::DVector::from_vec(x.clone()))
+                    .unwrap();
+                let size = dense.iter().map(|v| v.norm()).fold(0.0, f64::max);
+                for (k, (y, d)) in y.iter().zip(dense.iter()).enumerate() {
+                    assert!(
+                        (y - d).norm() <= 1e-10 * size,
+                        "n {n}, b {b}, case {case}, entry {k}: {y} vs {d}"
+                    );
+                }
+            }
+        }
+        // A zero first column: singular, and the factorisation says so.
+        let mut lu = BandLu::<C64>::new(3, 1);
+        lu.load(|i, j| C64::new(if j == 0 { 0.0 } else { (1 + i + 2 * j) as f64 }, 0.0));
+        assert!(!lu.factor(0.0));
+    }
+
     /// A random symmetric band of half-bandwidth `b`, its diagonal spread over `decades`
     /// decades and the whole scaled by `scale` (M^{-1/2} K M^{-1/2} from a 1e-9 kg part to
     /// 1e12 N/m joints): the eigenvalues agree with the dense solver, the residuals are of

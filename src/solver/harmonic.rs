@@ -234,7 +234,8 @@ pub struct Response {
     /// `values[output][frequency]`: the complex amplitude, or `None` at a resonance.
     pub values: Vec<Vec<Option<C64>>>,
     /// The route used: `Modal`, or `Direct` (the dense solve asked for, or the banded one
-    /// that `Auto` chose; a few frequencies beside a pole then come from the modal route).
+    /// that `Auto` chose for some frequencies, the others then coming from the modal route;
+    /// [`Harmonic::banded_frequencies`] says how many were the band's).
     pub method: Method,
 }
 
@@ -262,6 +263,8 @@ pub struct Harmonic<'a> {
     /// The half-bandwidth of `K − ω²M + iωC` where the banded route may solve it (see
     /// [`Harmonic::banded_route`]; found once, when a sweep first asks).
     band: std::cell::OnceCell<Option<usize>>,
+    /// How many frequencies the last sweep solved by the banded route.
+    banded_count: std::cell::Cell<usize>,
 }
 
 impl<'a> Harmonic<'a> {
@@ -301,6 +304,7 @@ impl<'a> Harmonic<'a> {
             dashpot_damping: std::cell::OnceCell::new(),
             auto,
             band: std::cell::OnceCell::new(),
+            banded_count: std::cell::Cell::new(0),
         }
     }
 
@@ -752,6 +756,25 @@ impl<'a> Harmonic<'a> {
         frequencies_hz: &[f64],
         quantity: Quantity,
     ) -> Response {
+        self.sweep_with(excitation, rows, frequencies_hz, quantity, true)
+    }
+
+    /// How many frequencies the last sweep solved by the banded direct route (the others went
+    /// the modal way): what the tests hold the route's choice to.
+    pub fn banded_frequencies(&self) -> usize {
+        self.banded_count.get()
+    }
+
+    /// [`Harmonic::sweep`], the banded route allowed or not (the frequencies it hands back are
+    /// swept without it).
+    fn sweep_with(
+        &self,
+        excitation: &Excitation,
+        rows: Option<&DMatrix<f64>>,
+        frequencies_hz: &[f64],
+        quantity: Quantity,
+        allow_band: bool,
+    ) -> Response {
         let n = self.modes.len();
         let m = rows.map_or(n, |r| r.nrows());
         let nf = frequencies_hz.len();
@@ -774,22 +797,47 @@ impl<'a> Harmonic<'a> {
             .collect();
         let factor = |col: usize| quantity.factor(omegas[col]);
 
-        let band = self.banded_route(m);
-        if self.method == Method::Direct || self.dense || band.is_some() {
-            let mut banded = band.map(|b| Banded::new(self.asm, b));
+        if let Some(b) = self.banded_route(m).filter(|_| allow_band) {
+            let mut banded = Banded::new(self.asm, self.modes, b);
             let mut values = vec![vec![None; nf]; m];
+            let mut handed = Vec::new();
             for (col, &omega) in omegas.iter().enumerate() {
-                let f = excitation.at(omega);
-                if let Some(banded) = banded.as_mut()
-                    && self.banded_solve(banded, omega, &f)
-                {
+                if self.banded_solve(&mut banded, omega, &excitation.at(omega)) {
                     for (o, row) in sparse_rows.iter().enumerate() {
                         let y: C64 = row.iter().map(|&(k, c)| banded.x[k] * c).sum();
                         values[o][col] = Some(y * factor(col));
                     }
-                    continue;
+                } else {
+                    handed.push(col);
                 }
-                let solution = self.solve(omega, &f);
+            }
+            // The frequencies handed back, swept together the modal way.
+            let mut method = Method::Direct;
+            if !handed.is_empty() {
+                let hz: Vec<f64> = handed.iter().map(|&col| frequencies_hz[col]).collect();
+                let rest = self.sweep_with(excitation, rows, &hz, quantity, false);
+                for (row, rest) in values.iter_mut().zip(&rest.values) {
+                    for (&col, v) in handed.iter().zip(rest) {
+                        row[col] = *v;
+                    }
+                }
+                if handed.len() == nf {
+                    method = rest.method;
+                }
+            }
+            self.banded_count.set(nf - handed.len());
+            return Response {
+                quantity,
+                frequencies_hz: frequencies_hz.to_vec(),
+                values,
+                method,
+            };
+        }
+        self.banded_count.set(0);
+        if self.method == Method::Direct || self.dense {
+            let mut values = vec![vec![None; nf]; m];
+            for (col, &omega) in omegas.iter().enumerate() {
+                let solution = self.solve(omega, &excitation.at(omega));
                 for (o, row) in sparse_rows.iter().enumerate() {
                     values[o][col] = solution.output(row, self.modes).map(|y| y * factor(col));
                 }
@@ -798,11 +846,7 @@ impl<'a> Harmonic<'a> {
                 quantity,
                 frequencies_hz: frequencies_hz.to_vec(),
                 values,
-                method: if band.is_some() {
-                    Method::Direct
-                } else {
-                    self.method
-                },
+                method: self.method,
             };
         }
 
@@ -952,7 +996,8 @@ impl<'a> Harmonic<'a> {
                 k.max(super::band::half_bandwidth(self.asm.damping.as_slice(), n))
             })
         }))?;
-        // Flops per frequency (a complex multiply-add is 8).
+        // Flops per frequency (a complex multiply-add is 8): the banded LU's b + 1 rows of
+        // 2b + 1 per column, its two triangular solves (3b per row) and the load (2b + 1).
         let (nf, rf, bf, mf) = (n as f64, r as f64, b as f64, outputs as f64);
         let banded = 8.0 * nf * ((bf + 1.0) * (2.0 * bf + 1.0) + 3.0 * bf + 2.0 * bf + 1.0);
         let modal = if self.dense {
@@ -975,7 +1020,6 @@ impl<'a> Harmonic<'a> {
     fn banded_solve(&self, banded: &mut Banded, omega: f64, f: &DVector<C64>) -> bool {
         let w2 = omega * omega;
         let omegas = &self.modes.omega;
-        let top = omegas.last().map_or(0.0, |w| w * w);
         // The modes within the tolerance of ω, outward from it on both sides; one of them
         // with so little proportional damping that its z is within the tolerance too is
         // beside its pole (a mode the dashpots alone damp, or none: a repeated pair may leave
@@ -992,8 +1036,7 @@ impl<'a> Harmonic<'a> {
             .map_while(|b| b)
             .chain(above.map_while(|b| b))
             .any(|b| b);
-        let held = !self.modes.rigid.iter().any(|&r| r);
-        if omega == 0.0 || beside_pole || !(held || w2 >= RESOLVED * top) {
+        if omega == 0.0 || beside_pole || w2 < banded.lowest {
             return false;
         }
         banded.solve(omega, f)
@@ -1101,9 +1144,11 @@ const BLOCK: usize = 64;
 
 /// The banded direct route's matrices and buffers ([`Harmonic::banded_route`]): the bands of
 /// K and C row by row (row i's columns `i − b ..= i + b`, as [`BandLu::load_rows`] takes
-/// them), M's diagonal, and the scaling padded by b zeros at both ends.
+/// them), M's diagonal, the scaling padded by b zeros at both ends, and the lowest ω² it
+/// takes (`RESOLVED ω²_max` with rigid-body modes, else 0).
 struct Banded {
     b: usize,
+    lowest: f64,
     k: Vec<f64>,
     c: Vec<f64>,
     mass: Vec<f64>,
@@ -1113,8 +1158,10 @@ struct Banded {
 }
 
 impl Banded {
-    fn new(asm: &Assembly, b: usize) -> Banded {
+    fn new(asm: &Assembly, modes: &Modes, b: usize) -> Banded {
         let n = asm.len();
+        let top = modes.omega.last().map_or(0.0, |w| w * w);
+        let rigid = modes.rigid.iter().any(|&r| r);
         let band = |a: &DMatrix<f64>| -> Vec<f64> {
             let mut rows = vec![0.0; n * (2 * b + 1)];
             for (i, row) in rows.chunks_exact_mut(2 * b + 1).enumerate() {
@@ -1129,6 +1176,7 @@ impl Banded {
         };
         Banded {
             b,
+            lowest: if rigid { RESOLVED * top } else { 0.0 },
             k: band(&asm.stiffness),
             c: band(&asm.damping),
             mass: asm.mass.as_slice().to_vec(),
