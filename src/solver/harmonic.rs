@@ -28,8 +28,8 @@
 //!   models with many dashpots whose DOFs couple only near neighbours (a chain numbered along
 //!   it: half-bandwidth b = 5 for the generated chains). Its order `n b²` per frequency
 //!   replaces the Woodbury correction's `n r²/2` (r = 167 dashpot components at 1500 DOFs: 23
-//!   times the speed on the generated 500-body chain's 1000 frequencies). Only where the assembled matrices
-//!   hold every spring to about the modes' own precision — every elastic ω² at least
+//!   times the speed on the generated 500-body chain's 1000 frequencies). Only where the
+//!   assembled matrices hold every spring to about the modes' own precision — every elastic ω² at least
 //!   [`RESOLVED`] times the largest, the range in which the symmetric eigensolver is trusted on
 //!   the same matrices. Never at ω = 0, beside the pole of a mode without proportional
 //!   damping (the modal route decides resonances) or, with rigid-body modes, below
@@ -1014,9 +1014,10 @@ impl<'a> Harmonic<'a> {
     /// `(K − ω²M + iωC) x = f` at one frequency as a band, into `banded.x`, its rows and
     /// columns scaled by `1/sqrt(|K_ii| + ω² m_i + ω |C_ii|)` as in the direct route.
     /// `false` at ω = 0, beside the pole of a mode without proportional damping (within the
-    /// Woodbury route's tolerance: the modal route decides what is a resonance there), below `RESOLVED ω²_max` in a model with
-    /// rigid-body modes (where the assembled matrix would blur their motion), or where a pivot
-    /// vanishes or the result is not finite: there [`Harmonic::solve`] takes the frequency.
+    /// Woodbury route's tolerance: the modal route decides what is a resonance there), below
+    /// `RESOLVED ω²_max` in a model with rigid-body modes (where the assembled matrix would
+    /// blur their motion), or where a pivot vanishes or the result is not finite: the sweep
+    /// then hands the frequency to the modal route, with the others it hands back.
     fn banded_solve(&self, banded: &mut Banded, omega: f64, f: &DVector<C64>) -> bool {
         let w2 = omega * omega;
         let omegas = &self.modes.omega;
@@ -1221,8 +1222,8 @@ impl Banded {
 }
 
 /// How many times a flop of the banded direct solve ([`Harmonic::banded_route`]) costs one of
-/// the modal route's, which is mostly matrix products: measured on the generated chains with
-/// dashpots (`cargo run --release --example split`).
+/// the modal route's, which is mostly matrix products: 4.2 to 4.8 measured on the generated
+/// chains with dashpots of 60 to 200 bodies (each sweep timed by both routes).
 const BANDED_SPEED: f64 = 5.0;
 
 /// The buffers of one block of the modal sweep, `block` frequencies, each matrix with the
