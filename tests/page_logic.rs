@@ -1463,3 +1463,91 @@ fn labels_keep_clear_of_the_designed_dampers_mark() {
         }
     }
 }
+
+/// The model view of `file` fitted into `size` as the page opens it, and its scene.
+fn fitted_scene(file: &ModelFile, size: [f64; 2]) -> (ViewTransform, scene::Scene, scene::Detail) {
+    let model = Model::check(file).unwrap();
+    let probes = chart_probes(&model);
+    let input = at_rest((file, &model, &probes), size, 12.8, WIDE);
+    let view = scene::fit(&input, 20.0, 0.0);
+    let input = SceneInput {
+        view: &view,
+        ..input
+    };
+    let detail = scene::Detail::of(&input);
+    (view, scene::build(&input), detail)
+}
+
+/// The 500-body chain fitted into the lecture layout's model view (about 430 × 440 px) is
+/// 0.8 px a body: its thousand bushings' 14 px squares and their ground hatching would be a
+/// smear that takes most of an animation frame to paint. It is drawn plain; the catalogue's
+/// models, a 30-body chain and the large chain zoomed in are drawn in full.
+#[wasm_bindgen_test(unsupported = test)]
+fn a_crowded_view_draws_links_plainly_and_every_other_in_full() {
+    let size = [430.0, 440.0];
+    let chain = damperlab::catalog::generated_chain(500, true);
+    let (view, plain, detail) = fitted_scene(&chain, size);
+    assert_eq!(detail, scene::Detail::Plain);
+    // No hatching, no crosses: a bushing is a small square's outline, a coil a straight line.
+    assert!(!plain.items.iter().any(|i| i.style == Style::Ground));
+    for (i, _) in chain.springs.iter().enumerate() {
+        let drawn: Vec<_> = plain
+            .items
+            .iter()
+            .filter(|it| it.target == Some(Target::Spring(i)))
+            .collect();
+        assert_eq!(drawn.len(), 1, "spring {i}");
+        let Prim::Polyline(square) = &drawn[0].prim else {
+            panic!("spring {i} is not a square's outline")
+        };
+        assert_eq!(square.len(), 5, "spring {i}");
+        assert_eq!(square[0], square[4], "spring {i}: not closed");
+        let side = (square[1][0] - square[0][0]).hypot(square[1][1] - square[0][1]);
+        assert!((side - 6.0).abs() < 1e-9, "spring {i}: side {side}");
+    }
+    for (i, _) in chain.dashpots.iter().enumerate() {
+        let drawn: Vec<_> = plain
+            .items
+            .iter()
+            .filter(|it| it.target == Some(Target::Dashpot(i)))
+            .collect();
+        assert!(
+            matches!(&drawn[..], [it] if matches!(&it.prim, Prim::Polyline(p) if p.len() == 2)),
+            "dashpot {i}: {drawn:?}"
+        );
+    }
+    // Every body is still drawn (and so clickable).
+    for j in 0..chain.bodies.len() {
+        assert!(
+            plain
+                .items
+                .iter()
+                .any(|it| it.target == Some(Target::Body(j)))
+        );
+    }
+
+    // Zoomed in 40× about the chain's middle: some 13 bodies in view, drawn in full.
+    let middle = view.to_screen([250.0 * 0.4, 0.0]);
+    let zoomed = view.zoomed_about(middle, 40.0, view.scale);
+    let model = Model::check(&chain).unwrap();
+    let probes = chart_probes(&model);
+    let input = SceneInput {
+        view: &zoomed,
+        ..at_rest((&chain, &model, &probes), size, 12.8, WIDE)
+    };
+    assert_eq!(scene::Detail::of(&input), scene::Detail::Full);
+    let full = scene::build(&input);
+    assert!(full.items.iter().any(|i| i.style == Style::Ground));
+
+    for bodies in [1, 30] {
+        let (_, _, detail) = fitted_scene(&damperlab::catalog::generated_chain(bodies, true), size);
+        assert_eq!(detail, scene::Detail::Full, "{bodies} bodies");
+    }
+    for entry in damperlab::catalog::MODELS {
+        let (file, _) = damperlab::catalog::load(entry.slug).unwrap();
+        for size in [size, [320.0, 240.0], [800.0, 500.0]] {
+            let (_, _, detail) = fitted_scene(&file, size);
+            assert_eq!(detail, scene::Detail::Full, "{} in {size:?}", entry.slug);
+        }
+    }
+}

@@ -5,6 +5,7 @@ use wasm_bindgen::{JsCast, JsValue};
 use web_sys::{CanvasRenderingContext2d, HtmlCanvasElement};
 
 use super::scene::labels::{Lettering, font_px, haloed};
+use super::scene::runs::run_end;
 use super::scene::{Align, Item, Prim, Scene, Style};
 
 /// How big the view's text and how thick its lines: the page's font size, and more of both
@@ -227,7 +228,10 @@ pub fn render(
     let mut dash: &[f64] = &[];
     ctx.set_line_dash(&js_sys::Array::new())?;
     let mut pen = Pen::new(&ctx);
-    for item in &scene.items {
+    let items = &scene.items;
+    let mut start = 0;
+    while start < items.len() {
+        let item = &items[start];
         let wanted = look(item.style).dash;
         if wanted != dash {
             let array = js_sys::Array::new();
@@ -237,7 +241,78 @@ pub fn render(
             ctx.set_line_dash(&array)?;
             dash = wanted;
         }
-        draw_item(&mut pen, item, legibility)?;
+        let end = run_end(items, start, shape);
+        if end > start + 1 {
+            draw_run(&mut pen, &items[start..end], legibility)?;
+        } else {
+            draw_item(&mut pen, item, legibility)?;
+        }
+        start = end;
+    }
+    Ok(())
+}
+
+/// Whether an item is a shape that a run may hold, and if so whether it is filled as well as
+/// stroked.
+fn shape(item: &Item) -> Option<bool> {
+    let fill = look(item.style).fill.is_some();
+    match item.prim {
+        Prim::Polyline(_) | Prim::Segments(_) => Some(false),
+        Prim::Polygon(_) => Some(fill),
+        Prim::Circle { .. } => Some(fill && item.style != Style::Load),
+        Prim::Arrow { .. } | Prim::Text { .. } => None,
+    }
+}
+
+/// Draws a run of alike shapes ([`run_end`]) as one path: filled once if they are filled,
+/// then stroked once.
+fn draw_run(pen: &mut Pen, run: &[Item], legibility: Legibility) -> Result<(), JsValue> {
+    let ctx = pen.ctx;
+    let first = &run[0];
+    let l = look(first.style);
+    let width = l.width + first.extra_width();
+    pen.width(legibility.line * if first.selected { width + 1.5 } else { width });
+    ctx.begin_path();
+    for item in run {
+        match &item.prim {
+            Prim::Polygon(points) | Prim::Polyline(points) => {
+                if let Some(p) = points.first() {
+                    ctx.move_to(p[0], p[1]);
+                    for p in &points[1..] {
+                        ctx.line_to(p[0], p[1]);
+                    }
+                    if matches!(item.prim, Prim::Polygon(_)) {
+                        ctx.close_path();
+                    }
+                }
+            }
+            Prim::Segments(segments) => {
+                for [a, b] in segments {
+                    ctx.move_to(a[0], a[1]);
+                    ctx.line_to(b[0], b[1]);
+                }
+            }
+            Prim::Circle { centre, radius } => {
+                let r = radius.max(0.5);
+                ctx.move_to(centre[0] + r, centre[1]);
+                ctx.arc(centre[0], centre[1], r, 0.0, std::f64::consts::TAU)?;
+            }
+            Prim::Arrow { .. } | Prim::Text { .. } => {}
+        }
+    }
+    if shape(first) == Some(true)
+        && let Some(fill) = l.fill
+    {
+        pen.fill(fill);
+        ctx.fill();
+    }
+    if let Some(s) = if first.selected {
+        Some(SELECTED)
+    } else {
+        l.stroke
+    } {
+        pen.stroke(s);
+        ctx.stroke();
     }
     Ok(())
 }

@@ -164,6 +164,7 @@ mod fit;
 mod handles;
 mod hit;
 pub mod labels;
+pub mod runs;
 mod symbols;
 
 pub use fit::{extent, fit};
@@ -238,6 +239,7 @@ pub fn build(input: &SceneInput) -> Scene {
 
     // Springs and dashpots first, so that bodies are drawn over their ends; the springs'
     // shares of strain energy after the bodies, so that they stay readable.
+    let detail = Detail::of(input);
     let mut shares = Vec::new();
     let springs = input
         .file
@@ -255,7 +257,7 @@ pub fn build(input: &SceneInput) -> Scene {
             link,
             kind,
             (from_at, to_at),
-            false,
+            (false, detail),
             Some(Target::Spring(i)),
             &mut push,
         );
@@ -274,7 +276,7 @@ pub fn build(input: &SceneInput) -> Scene {
             link,
             kind,
             (from_at, to_at),
-            true,
+            (true, detail),
             Some(Target::Dashpot(i)),
             &mut push,
         );
@@ -450,14 +452,53 @@ fn grid(input: &SceneInput, s: &mut Scene) {
     }
 }
 
+/// How much of each link's symbol the view draws.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Detail {
+    /// Zig-zags, cylinders, bushings' frames and ground hatching.
+    Full,
+    /// Where the view is crowded with links (the 500-body chain fitted into the view: its
+    /// thousand bushings' squares, 14 px each, less than a pixel apart, and their hatching),
+    /// a coil is a straight line and a bushing a small square's outline, without its frame's cross or
+    /// its hatching: what the full symbols would draw is a smear, and painting it took most
+    /// of an animation frame. Zoomed in, the links in view are fewer and drawn in full.
+    Plain,
+}
+
+impl Detail {
+    /// [`Detail::Plain`] where the full symbols of the links in view would cover more than
+    /// half the view's area, counted as a bushing's square with its margin each.
+    pub fn of(input: &SceneInput) -> Detail {
+        let [w, h] = input.size;
+        let in_view = |p: [f64; 2]| p[0] >= 0.0 && p[0] <= w && p[1] >= 0.0 && p[1] <= h;
+        let springs = input.file.springs.iter().map(|s| (s.from_at, s.to_at));
+        let dashpots = input.file.dashpots.iter().map(|d| (d.from_at, d.to_at));
+        let ends = input.model.springs.iter().zip(springs);
+        let ends = ends.chain(input.model.dashpots.iter().zip(dashpots));
+        let shown = ends
+            .filter(|(link, (from_at, to_at))| {
+                let a = input.screen(link.from, from_at.unwrap_or(link.at));
+                let b = input.screen(link.to, to_at.unwrap_or(link.at));
+                in_view(a) || in_view(b)
+            })
+            .count();
+        let symbol = 2.0 * BUSHING_PX + 4.0;
+        if shown as f64 * symbol * symbol > 0.5 * w * h {
+            Detail::Plain
+        } else {
+            Detail::Full
+        }
+    }
+}
+
 /// A spring (zig-zag) or dashpot (cylinder) between a coil's ends, or a bushing symbol; with
-/// ground hatching at any end on ground.
+/// ground hatching at any end on ground ([`Detail::Full`]).
 fn draw_link(
     input: &SceneInput,
     link: &crate::model::Link,
     kind: LinkKind,
     (from_at, to_at): (Option<[f64; 2]>, Option<[f64; 2]>),
-    dashpot_link: bool,
+    (dashpot_link, detail): (bool, Detail),
     target: Option<Target>,
     push: &mut impl FnMut(Prim, Style, Option<Target>),
 ) {
@@ -470,6 +511,10 @@ fn draw_link(
         LinkKind::Coil => {
             let a = input.screen(link.from, from_at.unwrap_or(link.at));
             let b = input.screen(link.to, to_at.unwrap_or(link.at));
+            if detail == Detail::Plain {
+                push(Prim::Polyline(vec![a, b]), style, target);
+                return;
+            }
             if dashpot_link {
                 for line in dashpot(a, b) {
                     push(Prim::Polyline(line), style, target);
@@ -485,7 +530,7 @@ fn draw_link(
             } else {
                 Style::Bushing
             };
-            bushing(input, link, style, target, push);
+            bushing(input, link, (style, detail), target, push);
         }
     }
 }

@@ -4,11 +4,13 @@
 
 use std::f64::consts::PI;
 
-use super::{Align, Prim, SceneInput, Style, Target};
+use super::{Align, Detail, Prim, SceneInput, Style, Target};
 use crate::model::{End, LoadKind};
 
 /// Symbol sizes in pixels: constant on screen whatever the zoom.
 pub(super) const BUSHING_PX: f64 = 7.0;
+/// Half a bushing's square in a crowded view ([`Detail::Plain`]).
+pub(super) const PLAIN_BUSHING_PX: f64 = 3.0;
 pub(super) const HATCH_PX: f64 = 11.0;
 pub(super) const ZIGZAG_PX: f64 = 6.0;
 pub(super) const ARROW_PX: f64 = 42.0;
@@ -128,7 +130,7 @@ pub(super) fn hatch(p: [f64; 2], outward: [f64; 2]) -> Vec<Prim> {
 pub(super) fn bushing(
     input: &SceneInput,
     link: &crate::model::Link,
-    style: Style,
+    (style, detail): (Style, Detail),
     target: Option<Target>,
     push: &mut impl FnMut(Prim, Style, Option<Target>),
 ) {
@@ -142,13 +144,22 @@ pub(super) fn bushing(
     };
     let angle = link.angle + input.rotation(moving);
     let (ux, uy) = (screen_dir(angle), screen_dir(angle + PI / 2.0));
-    let r = BUSHING_PX;
+    let plain = detail == Detail::Plain;
+    let r = if plain { PLAIN_BUSHING_PX } else { BUSHING_PX };
     let square = vec![
         add(mid, add(mul(ux, -r), mul(uy, -r))),
         add(mid, add(mul(ux, r), mul(uy, -r))),
         add(mid, add(mul(ux, r), mul(uy, r))),
         add(mid, add(mul(ux, -r), mul(uy, r))),
     ];
+    if plain {
+        // Outlined, not filled: the crowded chain's squares overlap, and outlines are drawn
+        // as one path however they overlap (`runs`), where filled squares are not.
+        let mut outline = square;
+        outline.push(outline[0]);
+        push(Prim::Polyline(outline), style, target);
+        return;
+    }
     push(Prim::Polygon(square), style, target);
     // The frame's axes inside the square; a dashpot bushing gets a bar instead of a cross.
     if style == Style::Bushing {

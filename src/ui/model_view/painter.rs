@@ -221,9 +221,14 @@ impl Painter {
             spring_weights: self.weights.as_deref(),
         };
         self.scene = scene::build(&input);
-        let mut shown = self.scene.clone();
-        overlay_items(&self.overlay, self.size, &mut shown);
-        let _ = crate::draw::canvas::render(&canvas, &shown, self.size, self.dpr, self.legibility);
+        // The overlay is drawn over the scene but is not part of it (hit-testing asks the
+        // scene): added for the drawing only, rather than drawn on a copy of a large model's
+        // thousands of items.
+        let built = self.scene.items.len();
+        overlay_items(&self.overlay, self.size, &mut self.scene);
+        let _ =
+            crate::draw::canvas::render(&canvas, &self.scene, self.size, self.dpr, self.legibility);
+        self.scene.items.truncate(built);
     }
 }
 

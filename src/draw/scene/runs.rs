@@ -1,0 +1,240 @@
+//! Which consecutive items of a scene the canvas may draw as one path. A large model's
+//! thousands of strokes become a few dozen paths: each path is a call from WebAssembly into
+//! the canvas and a drawing operation that its compositor rasterises, and painting them one
+//! by one took most of an animation frame for the 500-body chain.
+
+use super::{Item, Prim};
+
+/// The most filled shapes in one run: testing each against the run's others is quadratic,
+/// and a path of 64 already spares nearly all of the calls.
+pub const MAX_FILLED: usize = 64;
+
+/// The end of the run of items from `start` that may be drawn as one path. `shape` says of
+/// an item whether a run may hold it and, if so, whether it is filled as well as stroked
+/// (`Some(true)`), only stroked (`Some(false)`), or drawn on its own (`None`: text, arrows).
+/// A run holds consecutive shapes that look alike (style, selection, width) and are all
+/// filled or all only stroked; filled ones only while no two overlap, since one fill and one
+/// stroke would draw a later shape's fill under an earlier one's outline (a damper's mass in
+/// front of its frame hides the frame's edge), and at most [`MAX_FILLED`] of them, since each
+/// is tested against the others. Always past `start` when `start` is an item.
+pub fn run_end(items: &[Item], start: usize, shape: impl Fn(&Item) -> Option<bool>) -> usize {
+    let Some(first) = items.get(start) else {
+        return start;
+    };
+    let Some(filled) = shape(first) else {
+        return start + 1;
+    };
+    let mut boxes: Vec<[f64; 4]> = Vec::new();
+    if filled {
+        match ink(&first.prim) {
+            Some(b) => boxes.push(b),
+            None => return start + 1,
+        }
+    }
+    let mut end = start + 1;
+    while let Some(item) = items.get(end) {
+        let alike = item.style == first.style
+            && item.selected == first.selected
+            && item.extra_width() == first.extra_width()
+            && shape(item) == Some(filled);
+        if !alike {
+            break;
+        }
+        if filled {
+            if boxes.len() == MAX_FILLED {
+                break;
+            }
+            let Some(b) = ink(&item.prim) else { break };
+            if boxes.iter().any(|a| overlap(a, &b)) {
+                break;
+            }
+            boxes.push(b);
+        }
+        end += 1;
+    }
+    end
+}
+
+/// Whether two boxes share any area (touching edges do not).
+fn overlap(a: &[f64; 4], b: &[f64; 4]) -> bool {
+    a[0] < b[2] && b[0] < a[2] && a[1] < b[3] && b[1] < a[3]
+}
+
+/// The box around a filled shape (px), its outline's width aside: `None` for what is not a
+/// filled shape, or has no finite points.
+pub fn ink(prim: &Prim) -> Option<[f64; 4]> {
+    let b = match prim {
+        Prim::Polygon(points) => points.iter().fold(
+            [
+                f64::INFINITY,
+                f64::INFINITY,
+                f64::NEG_INFINITY,
+                f64::NEG_INFINITY,
+            ],
+            |r, p| {
+                [
+                    r[0].min(p[0]),
+                    r[1].min(p[1]),
+                    r[2].max(p[0]),
+                    r[3].max(p[1]),
+                ]
+            },
+        ),
+        Prim::Circle { centre, radius } => {
+            let r = radius.max(0.5);
+            [centre[0] - r, centre[1] - r, centre[0] + r, centre[1] + r]
+        }
+        _ => return None,
+    };
+    b.iter().all(|v| v.is_finite()).then_some(b)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::draw::scene::Style;
+
+    fn item(prim: Prim, style: Style) -> Item {
+        Item {
+            prim,
+            style,
+            target: None,
+            selected: false,
+            handle: None,
+            weight: None,
+        }
+    }
+
+    fn square(x: f64, y: f64, half: f64) -> Prim {
+        Prim::Polygon(vec![
+            [x - half, y - half],
+            [x + half, y - half],
+            [x + half, y + half],
+            [x - half, y + half],
+        ])
+    }
+
+    /// Filled polygons, stroked lines, text alone: the rule the canvas uses.
+    fn shape(item: &Item) -> Option<bool> {
+        match item.prim {
+            Prim::Polygon(_) | Prim::Circle { .. } => Some(true),
+            Prim::Polyline(_) | Prim::Segments(_) => Some(false),
+            _ => None,
+        }
+    }
+
+    /// Every run from the start: the ends in order.
+    fn ends(items: &[Item]) -> Vec<usize> {
+        let mut out = Vec::new();
+        let mut start = 0;
+        while start < items.len() {
+            start = run_end(items, start, shape);
+            out.push(start);
+        }
+        out
+    }
+
+    #[test]
+    fn apart_filled_shapes_of_one_style_are_one_run() {
+        // A chain's bushings: 60 squares 14 px wide, 20 px apart.
+        let items: Vec<Item> = (0..60)
+            .map(|i| item(square(20.0 * i as f64, 0.0, 7.0), Style::Bushing))
+            .collect();
+        assert_eq!(ends(&items), vec![60]);
+    }
+
+    #[test]
+    fn filled_runs_are_capped_and_stroked_ones_are_not() {
+        let squares: Vec<Item> = (0..200)
+            .map(|i| item(square(20.0 * i as f64, 0.0, 7.0), Style::Bushing))
+            .collect();
+        assert_eq!(ends(&squares), vec![64, 128, 192, 200]);
+        let lines: Vec<Item> = (0..200)
+            .map(|i| {
+                let x = 20.0 * i as f64;
+                item(
+                    Prim::Polyline(vec![[x, 0.0], [x + 5.0, 0.0]]),
+                    Style::Spring,
+                )
+            })
+            .collect();
+        assert_eq!(ends(&lines), vec![200]);
+    }
+
+    #[test]
+    fn overlapping_filled_shapes_break_the_run() {
+        // A damper's mass over its frame: the second must be filled after the first's edge.
+        let items = vec![
+            item(square(0.0, 0.0, 10.0), Style::Body),
+            item(square(30.0, 0.0, 10.0), Style::Body),
+            item(square(5.0, 5.0, 3.0), Style::Body),
+            item(square(60.0, 0.0, 10.0), Style::Body),
+        ];
+        assert_eq!(ends(&items), vec![2, 4]);
+        // Touching edges are not an overlap.
+        let touching = vec![
+            item(square(0.0, 0.0, 10.0), Style::Body),
+            item(square(20.0, 0.0, 10.0), Style::Body),
+        ];
+        assert_eq!(ends(&touching), vec![2]);
+    }
+
+    #[test]
+    fn stroked_lines_batch_even_where_they_cross() {
+        let items = vec![
+            item(
+                Prim::Polyline(vec![[0.0, 0.0], [10.0, 10.0]]),
+                Style::Spring,
+            ),
+            item(
+                Prim::Polyline(vec![[0.0, 10.0], [10.0, 0.0]]),
+                Style::Spring,
+            ),
+            item(
+                Prim::Segments(vec![[[0.0, 5.0], [10.0, 5.0]]]),
+                Style::Spring,
+            ),
+        ];
+        assert_eq!(ends(&items), vec![3]);
+    }
+
+    #[test]
+    fn a_change_of_style_selection_width_or_kind_ends_a_run() {
+        let line = || Prim::Polyline(vec![[0.0, 0.0], [1.0, 1.0]]);
+        let mut selected = item(line(), Style::Spring);
+        selected.selected = true;
+        let mut weighted = item(line(), Style::Spring);
+        weighted.weight = Some(0.5);
+        let items = vec![
+            item(line(), Style::Spring),
+            item(line(), Style::Spring),
+            selected,
+            weighted.clone(),
+            weighted,
+            item(line(), Style::Ground),
+            item(square(50.0, 50.0, 2.0), Style::Ground),
+            item(
+                Prim::Text {
+                    at: [0.0, 0.0],
+                    text: "m1".into(),
+                    align: crate::draw::scene::Align::Centre,
+                },
+                Style::BodyLabel,
+            ),
+            item(line(), Style::Ground),
+        ];
+        assert_eq!(ends(&items), vec![2, 3, 5, 6, 7, 8, 9]);
+    }
+
+    #[test]
+    fn a_shape_without_finite_points_is_drawn_alone() {
+        let items = vec![
+            item(square(0.0, 0.0, 1.0), Style::Body),
+            item(Prim::Polygon(vec![[f64::NAN, 0.0]]), Style::Body),
+            item(Prim::Polygon(vec![]), Style::Body),
+            item(square(10.0, 0.0, 1.0), Style::Body),
+        ];
+        assert_eq!(ends(&items), vec![1, 2, 3, 4]);
+        assert_eq!(run_end(&items, 4, shape), 4);
+    }
+}
