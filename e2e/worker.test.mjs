@@ -145,8 +145,8 @@ test("the 500-body chain with dashpots: its frequencies and response within seco
   const reading = await page.$eval("#chart-canvas", (c) => c.getAttribute("aria-valuetext"));
   assert.match(reading, /Hz, .* \d[\d.]* (m|mm|µm|nm)\b/, `the chart reads ${reading}`);
   await page.screenshot({ path: join(SHOTS, "worker-500-dashpots-first.png") });
-  // Input while the damped poles are computed and the mode animates (a figure: the frames of
-  // 500 bodies take 50-130 ms here, most of it the canvas's commit in headless Chromium).
+  // Input while the damped poles are computed and the mode animates (a figure: the page's
+  // 40 frames/s or so of 500 bodies, drawn plainly in the crowded view, leave it 15-25 ms).
   await page.evaluate(() => { window.__delays = []; });
   await page.locator("#model-canvas").focus();
   await pressKeys(page, 6, "#damping-follows");
