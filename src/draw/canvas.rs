@@ -232,6 +232,11 @@ pub fn render(
     let mut start = 0;
     while start < items.len() {
         let item = &items[start];
+        // A label that the placement left out (no room) draws nothing.
+        if matches!(&item.prim, Prim::Text { text, .. } if text.is_empty()) {
+            start += 1;
+            continue;
+        }
         let wanted = look(item.style).dash;
         if wanted != dash {
             let array = js_sys::Array::new();

@@ -282,9 +282,13 @@ pub fn build(input: &SceneInput) -> Scene {
         );
     }
 
+    for j in 0..input.model.bodies.len() {
+        push(body_prim(input, j), Style::Body, Some(Target::Body(j)));
+    }
+    // The names after every outline: over the neighbours' outlines too, and the outlines one
+    // run of alike shapes for the canvas (`runs`).
     for (j, b) in input.model.bodies.iter().enumerate() {
         let target = Some(Target::Body(j));
-        push(body_prim(input, j), Style::Body, target);
         let at = input.screen(End::Body(j), b.centre);
         push(
             Prim::Text {
