@@ -1511,18 +1511,19 @@ fn a_crowded_view_draws_links_plainly_and_every_other_in_full() {
             .iter()
             .filter(|it| it.target == Some(Target::Dashpot(i)))
             .collect();
+        // The line and its piston's bar: told from a spring by its shape, not only its colour.
         assert!(
-            matches!(&drawn[..], [it] if matches!(&it.prim, Prim::Polyline(p) if p.len() == 2)),
+            matches!(&drawn[..], [it] if matches!(&it.prim, Prim::Segments(s) if s.len() == 2)),
             "dashpot {i}: {drawn:?}"
         );
     }
-    // Every body is still drawn (and so clickable).
+    // Every body's outline is still drawn (and so clickable).
     for j in 0..chain.bodies.len() {
         assert!(
             plain
                 .items
                 .iter()
-                .any(|it| it.target == Some(Target::Body(j)))
+                .any(|it| it.style == Style::Body && it.target == Some(Target::Body(j)))
         );
     }
 
@@ -1539,10 +1540,34 @@ fn a_crowded_view_draws_links_plainly_and_every_other_in_full() {
     let full = scene::build(&input);
     assert!(full.items.iter().any(|i| i.style == Style::Ground));
 
-    for bodies in [1, 30] {
+    // Crowding is the links' spacing, not their number against the view's area: the chain
+    // fitted into a projector's wide view is still 2.3 px a body (1280 × 720) or 3.6
+    // (1920 × 1080), and the 100-body chain in the lecture layout 3.2.
+    for (bodies, size) in [(500, [1280.0, 720.0]), (500, [1920.0, 1080.0]), (100, size)] {
         let (_, _, detail) = fitted_scene(&damperlab::catalog::generated_chain(bodies, true), size);
-        assert_eq!(detail, scene::Detail::Full, "{bodies} bodies");
+        assert_eq!(detail, scene::Detail::Plain, "{bodies} bodies in {size:?}");
     }
+    for bodies in [1, 3, 10, 30] {
+        for size in [size, [1280.0, 720.0]] {
+            let chain = damperlab::catalog::generated_chain(bodies, true);
+            let (_, _, detail) = fitted_scene(&chain, size);
+            assert_eq!(detail, scene::Detail::Full, "{bodies} bodies in {size:?}");
+        }
+    }
+    // Panning does not change it (cells fixed to the model), nor does the mode's motion.
+    let panned = ViewTransform {
+        scale: view.scale,
+        origin: [view.origin[0] + 7.0, view.origin[1] - 5.0],
+    };
+    let moved: Vec<[f64; 3]> = (0..chain.bodies.len())
+        .map(|j| [0.01 * j as f64, -0.02, 0.1])
+        .collect();
+    let input = SceneInput {
+        view: &panned,
+        motion: Some(&moved[..]),
+        ..at_rest((&chain, &model, &probes), size, 12.8, WIDE)
+    };
+    assert_eq!(scene::Detail::of(&input), scene::Detail::Plain);
     for entry in damperlab::catalog::MODELS {
         let (file, _) = damperlab::catalog::load(entry.slug).unwrap();
         for size in [size, [320.0, 240.0], [800.0, 500.0]] {

@@ -5,7 +5,7 @@ use wasm_bindgen::{JsCast, JsValue};
 use web_sys::{CanvasRenderingContext2d, HtmlCanvasElement};
 
 use super::scene::labels::{Lettering, font_px, haloed};
-use super::scene::runs::run_end;
+use super::scene::runs::{self, run_end};
 use super::scene::{Align, Item, Prim, Scene, Style};
 
 /// How big the view's text and how thick its lines: the page's font size, and more of both
@@ -258,15 +258,9 @@ pub fn render(
 }
 
 /// Whether an item is a shape that a run may hold, and if so whether it is filled as well as
-/// stroked.
+/// stroked ([`runs::shape`] with its style's look).
 fn shape(item: &Item) -> Option<bool> {
-    let fill = look(item.style).fill.is_some();
-    match item.prim {
-        Prim::Polyline(_) | Prim::Segments(_) => Some(false),
-        Prim::Polygon(_) => Some(fill),
-        Prim::Circle { .. } => Some(fill && item.style != Style::Load),
-        Prim::Arrow { .. } | Prim::Text { .. } => None,
-    }
+    runs::shape(item, look(item.style).fill.is_some())
 }
 
 /// Draws a run of alike shapes ([`run_end`]) as one path: filled once if they are filled,

@@ -463,31 +463,49 @@ pub enum Detail {
     Full,
     /// Where the view is crowded with links (the 500-body chain fitted into the view: its
     /// thousand bushings' squares, 14 px each, less than a pixel apart, and their hatching),
-    /// a coil is a straight line and a bushing a small square's outline, without its frame's cross or
-    /// its hatching: what the full symbols would draw is a smear, and painting it took most
+    /// a coil is a straight line (a dashpot's with its piston's bar) and a bushing a small
+    /// square's outline (a dashpot bushing's with its bar), without the frame's cross or
+    /// the hatching: what the full symbols would draw is a smear, and painting it took most
     /// of an animation frame. Zoomed in, the links in view are fewer and drawn in full.
     Plain,
 }
 
+/// The side of the cells [`Detail::of`] counts links in (px): a bushing's square and its
+/// margin.
+const CROWD_CELL_PX: f64 = 2.0 * BUSHING_PX + 4.0;
+/// The links per occupied cell above which a view is crowded: the 30-body chain fitted into
+/// the lecture layout's view has about 2.5, the 60-body one about 5.
+const CROWDED: f64 = 4.0;
+
 impl Detail {
-    /// [`Detail::Plain`] where the full symbols of the links in view would cover more than
-    /// half the view's area, counted as a bushing's square with its margin each.
+    /// [`Detail::Plain`] where the links in view stand more than [`CROWDED`] to a cell of
+    /// [`CROWD_CELL_PX`], on average over the cells that hold any: their symbols would run
+    /// together, whatever the view's size (a chain is a line: fitted into a wide view its
+    /// links are as close as in a small one). Counted at rest, on cells fixed to the model
+    /// (the view's scale, not its origin), so that neither the animation nor a pan changes
+    /// the detail; only a zoom does.
     pub fn of(input: &SceneInput) -> Detail {
         let [w, h] = input.size;
+        let view = input.view;
         let in_view = |p: [f64; 2]| p[0] >= 0.0 && p[0] <= w && p[1] >= 0.0 && p[1] <= h;
         let springs = input.file.springs.iter().map(|s| (s.from_at, s.to_at));
         let dashpots = input.file.dashpots.iter().map(|d| (d.from_at, d.to_at));
         let ends = input.model.springs.iter().zip(springs);
         let ends = ends.chain(input.model.dashpots.iter().zip(dashpots));
-        let shown = ends
-            .filter(|(link, (from_at, to_at))| {
-                let a = input.screen(link.from, from_at.unwrap_or(link.at));
-                let b = input.screen(link.to, to_at.unwrap_or(link.at));
-                in_view(a) || in_view(b)
+        let mut cells: Vec<[f64; 2]> = ends
+            .filter_map(|(link, (from_at, to_at))| {
+                let (a, b) = (from_at.unwrap_or(link.at), to_at.unwrap_or(link.at));
+                let mid = [0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1])];
+                let shown = in_view(view.to_screen(a)) || in_view(view.to_screen(b));
+                let cell = |x: f64| (view.scale * x / CROWD_CELL_PX).floor();
+                let c = [cell(mid[0]), cell(mid[1])];
+                (shown && c.iter().all(|v| v.is_finite())).then_some(c)
             })
-            .count();
-        let symbol = 2.0 * BUSHING_PX + 4.0;
-        if shown as f64 * symbol * symbol > 0.5 * w * h {
+            .collect();
+        let links = cells.len();
+        crate::sort::by_two_keys(&mut cells, |c| c[0], |c| c[1]);
+        cells.dedup();
+        if links as f64 > CROWDED * cells.len() as f64 {
             Detail::Plain
         } else {
             Detail::Full
@@ -516,7 +534,12 @@ fn draw_link(
             let a = input.screen(link.from, from_at.unwrap_or(link.at));
             let b = input.screen(link.to, to_at.unwrap_or(link.at));
             if detail == Detail::Plain {
-                push(Prim::Polyline(vec![a, b]), style, target);
+                let plain = if dashpot_link {
+                    plain_dashpot(a, b)
+                } else {
+                    Prim::Polyline(vec![a, b])
+                };
+                push(plain, style, target);
                 return;
             }
             if dashpot_link {

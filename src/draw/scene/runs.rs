@@ -3,11 +3,25 @@
 //! the canvas and a drawing operation that its compositor rasterises, and painting them one
 //! by one took most of an animation frame for the 500-body chain.
 
-use super::{Item, Prim};
+use super::{Item, Prim, Style};
 
 /// The most filled shapes in one run: testing each against the run's others is quadratic,
 /// and a path of 64 already spares nearly all of the calls.
 pub const MAX_FILLED: usize = 64;
+
+/// Whether a run may hold `item` and, if so, whether it is filled as well as stroked: the
+/// canvas's rule, where `has_fill` says whether the item's style has a fill colour. Polygons
+/// and circles of such a style are filled (but not a load's circle, the unbalance's
+/// mass, drawn as a ring); lines, and polygons of a style without a fill, only stroked;
+/// arrows (their heads filled in the stroke's colour) and text are drawn alone.
+pub fn shape(item: &Item, has_fill: bool) -> Option<bool> {
+    match item.prim {
+        Prim::Polyline(_) | Prim::Segments(_) => Some(false),
+        Prim::Polygon(_) => Some(has_fill),
+        Prim::Circle { .. } => Some(has_fill && item.style != Style::Load),
+        Prim::Arrow { .. } | Prim::Text { .. } => None,
+    }
+}
 
 /// The end of the run of items from `start` that may be drawn as one path. `shape` says of
 /// an item whether a run may hold it and, if so, whether it is filled as well as stroked
@@ -16,12 +30,14 @@ pub const MAX_FILLED: usize = 64;
 /// filled or all only stroked; filled ones only while no two overlap, since one fill and one
 /// stroke would draw a later shape's fill under an earlier one's outline (a damper's mass in
 /// front of its frame hides the frame's edge), and at most [`MAX_FILLED`] of them, since each
-/// is tested against the others. Always past `start` when `start` is an item.
+/// is tested against the others. A shape with a point that is not finite is drawn alone: the
+/// canvas skips such a point, and in a shared path the next line would start from the
+/// previous shape's end. Always past `start` when `start` is an item.
 pub fn run_end(items: &[Item], start: usize, shape: impl Fn(&Item) -> Option<bool>) -> usize {
     let Some(first) = items.get(start) else {
         return start;
     };
-    let Some(filled) = shape(first) else {
+    let Some(filled) = shape(first).filter(|_| finite(&first.prim)) else {
         return start + 1;
     };
     let mut boxes: Vec<[f64; 4]> = Vec::new();
@@ -36,7 +52,8 @@ pub fn run_end(items: &[Item], start: usize, shape: impl Fn(&Item) -> Option<boo
         let alike = item.style == first.style
             && item.selected == first.selected
             && item.extra_width() == first.extra_width()
-            && shape(item) == Some(filled);
+            && shape(item) == Some(filled)
+            && finite(&item.prim);
         if !alike {
             break;
         }
@@ -53,6 +70,18 @@ pub fn run_end(items: &[Item], start: usize, shape: impl Fn(&Item) -> Option<boo
         end += 1;
     }
     end
+}
+
+/// Whether every point of a line or shape is finite.
+fn finite(prim: &Prim) -> bool {
+    let ok = |p: &[f64; 2]| p[0].is_finite() && p[1].is_finite();
+    match prim {
+        Prim::Polygon(points) | Prim::Polyline(points) => points.iter().all(ok),
+        Prim::Segments(segments) => segments.iter().flatten().all(ok),
+        Prim::Circle { centre, radius } => ok(centre) && radius.is_finite(),
+        Prim::Arrow { from, to } => ok(from) && ok(to),
+        Prim::Text { at, .. } => ok(at),
+    }
 }
 
 /// Whether two boxes share any area (touching edges do not).
@@ -114,13 +143,10 @@ mod tests {
         ])
     }
 
-    /// Filled polygons, stroked lines, text alone: the rule the canvas uses.
-    fn shape(item: &Item) -> Option<bool> {
-        match item.prim {
-            Prim::Polygon(_) | Prim::Circle { .. } => Some(true),
-            Prim::Polyline(_) | Prim::Segments(_) => Some(false),
-            _ => None,
-        }
+    /// The canvas's rule for styles with a fill (every style these tests use but `Spring`
+    /// and `Ground`, which are drawn as lines).
+    fn filled(item: &Item) -> Option<bool> {
+        shape(item, true)
     }
 
     /// Every run from the start: the ends in order.
@@ -128,15 +154,76 @@ mod tests {
         let mut out = Vec::new();
         let mut start = 0;
         while start < items.len() {
-            start = run_end(items, start, shape);
+            start = run_end(items, start, filled);
             out.push(start);
         }
         out
     }
 
     #[test]
+    fn the_canvas_rule_strokes_unfilled_polygons_and_load_circles_with_lines() {
+        let line = item(Prim::Polyline(vec![[0.0, 0.0], [1.0, 1.0]]), Style::Load);
+        let ring = item(
+            Prim::Circle {
+                centre: [5.0, 5.0],
+                radius: 2.0,
+            },
+            Style::Load,
+        );
+        let outline = item(square(5.0, 5.0, 2.0), Style::Load);
+        assert_eq!(shape(&ring, true), Some(false));
+        assert_eq!(shape(&outline, false), Some(false));
+        assert_eq!(shape(&outline, true), Some(true));
+        let arrow = item(
+            Prim::Arrow {
+                from: [0.0, 0.0],
+                to: [9.0, 0.0],
+            },
+            Style::Load,
+        );
+        assert_eq!(shape(&arrow, true), None);
+        // Unfilled: one stroked run, overlapping or not.
+        let items = [
+            line.clone(),
+            ring.clone(),
+            outline.clone(),
+            outline,
+            ring,
+            line,
+        ];
+        assert_eq!(run_end(&items, 0, |it| shape(it, false)), 6);
+        // A body's circle and polygon, apart: one filled run.
+        let body = vec![
+            item(
+                Prim::Circle {
+                    centre: [50.0, 0.0],
+                    radius: 3.0,
+                },
+                Style::Body,
+            ),
+            item(square(0.0, 0.0, 5.0), Style::Body),
+        ];
+        assert_eq!(ends(&body), vec![2]);
+    }
+
+    #[test]
+    fn a_line_with_a_point_not_finite_is_drawn_alone() {
+        let line = |y: f64| item(Prim::Polyline(vec![[0.0, y], [10.0, y]]), Style::Spring);
+        let broken = item(
+            Prim::Polyline(vec![[f64::NAN, 0.0], [10.0, 5.0]]),
+            Style::Spring,
+        );
+        let far = item(
+            Prim::Segments(vec![[[0.0, 0.0], [f64::INFINITY, 1.0]]]),
+            Style::Spring,
+        );
+        let items = vec![line(0.0), line(1.0), broken, line(2.0), far, line(3.0)];
+        assert_eq!(ends(&items), vec![2, 3, 4, 5, 6]);
+    }
+
+    #[test]
     fn apart_filled_shapes_of_one_style_are_one_run() {
-        // A chain's bushings: 60 squares 14 px wide, 20 px apart.
+        // Bodies' outlines: 60 squares 14 px wide, 20 px apart.
         let items: Vec<Item> = (0..60)
             .map(|i| item(square(20.0 * i as f64, 0.0, 7.0), Style::Bushing))
             .collect();
@@ -235,6 +322,6 @@ mod tests {
             item(square(10.0, 0.0, 1.0), Style::Body),
         ];
         assert_eq!(ends(&items), vec![1, 2, 3, 4]);
-        assert_eq!(run_end(&items, 4, shape), 4);
+        assert_eq!(run_end(&items, 4, filled), 4);
     }
 }

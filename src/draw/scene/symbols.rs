@@ -84,6 +84,21 @@ pub(super) fn dashpot(a: [f64; 2], b: [f64; 2]) -> Vec<Vec<[f64; 2]>> {
     vec![vec![a, at(0.65)], cup, piston, vec![at(0.5), b]]
 }
 
+/// A dashpot between screen points `a` and `b` in a crowded view ([`Detail::Plain`]): the line
+/// with its piston's bar across the middle, so that it is told from a spring by its shape as
+/// well as its colour (also where the line is shorter than a pixel: the bar shows which way
+/// it acts).
+pub(super) fn plain_dashpot(a: [f64; 2], b: [f64; 2]) -> Prim {
+    let d = sub(b, a);
+    let length = norm(d);
+    if !(length > 0.0 && length.is_finite()) {
+        return Prim::Segments(vec![[a, b]]);
+    }
+    let n = mul([-d[1], d[0]], PLAIN_BUSHING_PX / length);
+    let mid = mul(add(a, b), 0.5);
+    Prim::Segments(vec![[a, b], [add(mid, n), sub(mid, n)]])
+}
+
 /// Hatching at the ground end(s) of a link between screen points `a` and `b`.
 pub(super) fn ground_hatches(
     from: End,
@@ -154,10 +169,18 @@ pub(super) fn bushing(
     ];
     if plain {
         // Outlined, not filled: the crowded chain's squares overlap, and outlines are drawn
-        // as one path however they overlap (`runs`), where filled squares are not.
+        // as one path however they overlap (`runs`), where filled squares are not. A dashpot
+        // bushing keeps its bar.
         let mut outline = square;
         outline.push(outline[0]);
         push(Prim::Polyline(outline), style, target);
+        if style != Style::Bushing {
+            push(
+                Prim::Polyline(vec![add(mid, mul(ux, -r)), add(mid, mul(ux, r))]),
+                style,
+                target,
+            );
+        }
         return;
     }
     push(Prim::Polygon(square), style, target);
