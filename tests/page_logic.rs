@@ -1576,3 +1576,67 @@ fn a_crowded_view_draws_links_plainly_and_every_other_in_full() {
         }
     }
 }
+
+/// The crowding figures that `scene::CROWDED`'s documentation quotes, and a model whose every
+/// mount is a spring and a dashpot at one point (a Kelvin–Voigt mount, 2 links a cell), which
+/// is not crowded.
+#[wasm_bindgen_test(unsupported = test)]
+fn crowding_counts_links_per_occupied_cell() {
+    let fitted = |file: &ModelFile, size: [f64; 2]| {
+        let model = Model::check(file).unwrap();
+        let probes = chart_probes(&model);
+        let input = at_rest((file, &model, &probes), size, 12.8, WIDE);
+        let view = scene::fit(&input, 20.0, 0.0);
+        let input = SceneInput {
+            view: &view,
+            ..input
+        };
+        (scene::crowding(&input), scene::Detail::of(&input))
+    };
+    let lecture = [430.0, 440.0];
+    for (bodies, size, expected) in [
+        (30, lecture, 1.77),
+        (40, lecture, 2.38),
+        (60, lecture, 3.56),
+        (100, lecture, 6.66),
+        (500, lecture, 31.5),
+        (500, [1280.0, 720.0], 8.9),
+    ] {
+        let chain = damperlab::catalog::generated_chain(bodies, true);
+        let (crowding, detail) = fitted(&chain, size);
+        assert!(
+            (crowding - expected).abs() < 0.01 * expected,
+            "{bodies} bodies in {size:?}: {crowding}"
+        );
+        let plain = crowding > scene::CROWDED;
+        assert_eq!(detail == scene::Detail::Plain, plain, "{bodies} bodies");
+    }
+    for entry in damperlab::catalog::MODELS {
+        let (file, _) = damperlab::catalog::load(entry.slug).unwrap();
+        assert_eq!(fitted(&file, lecture).0, 1.0, "{}", entry.slug);
+    }
+    // The paper's block with a dashpot beside each of its bushings.
+    let (file, _) = damperlab::catalog::load("paper-block").unwrap();
+    let mut value = serde_json::to_value(&file).unwrap();
+    let dashpots: Vec<serde_json::Value> = file
+        .springs
+        .iter()
+        .map(|s| {
+            serde_json::json!({
+                "id": format!("{}-dashpot", s.id), "kind": "bushing", "from": s.from,
+                "to": s.to, "at": s.at, "cx": 20.0, "cy": 20.0
+            })
+        })
+        .collect();
+    // The file calls its dashpots "dampers" (format v1).
+    value["dampers"] = serde_json::Value::Array(dashpots);
+    let paired = ModelFile::from_value(&value).unwrap();
+    assert_eq!(paired.dashpots.len(), 2);
+    for size in [lecture, [320.0, 240.0]] {
+        assert_eq!(
+            fitted(&paired, size),
+            (2.0, scene::Detail::Full),
+            "{size:?}"
+        );
+    }
+}

@@ -473,44 +473,52 @@ pub enum Detail {
 /// The side of the cells [`Detail::of`] counts links in (px): a bushing's square and its
 /// margin.
 const CROWD_CELL_PX: f64 = 2.0 * BUSHING_PX + 4.0;
-/// The links per occupied cell above which a view is crowded: the 30-body chain fitted into
-/// the lecture layout's view has about 2.5, the 60-body one about 5.
-const CROWDED: f64 = 4.0;
+/// The [`crowding`] above which a view is drawn plainly. Fitted into the lecture layout's
+/// view (about 430 × 440 px) the generated chains have 1.77 (30 bodies), 2.38 (40), 3.56
+/// (60), 6.66 (100) and 31.5 (500), and 8.9 at 500 bodies in a projector's 1280 × 720; every
+/// catalogue model 1. Above 3, so that mounts of a spring and a dashpot, or of three links,
+/// at one point (2 and 3) stay in full in a view that is not crowded at all.
+pub const CROWDED: f64 = 3.0;
 
 impl Detail {
-    /// [`Detail::Plain`] where the links in view stand more than [`CROWDED`] to a cell of
-    /// [`CROWD_CELL_PX`], on average over the cells that hold any: their symbols would run
-    /// together, whatever the view's size (a chain is a line: fitted into a wide view its
-    /// links are as close as in a small one). Counted at rest, on cells fixed to the model
-    /// (the view's scale, not its origin), so that neither the animation nor a pan changes
-    /// the detail; only a zoom does.
+    /// [`Detail::Plain`] where the view's [`crowding`] exceeds [`CROWDED`]: the links' symbols
+    /// would run together.
     pub fn of(input: &SceneInput) -> Detail {
-        let [w, h] = input.size;
-        let view = input.view;
-        let in_view = |p: [f64; 2]| p[0] >= 0.0 && p[0] <= w && p[1] >= 0.0 && p[1] <= h;
-        let springs = input.file.springs.iter().map(|s| (s.from_at, s.to_at));
-        let dashpots = input.file.dashpots.iter().map(|d| (d.from_at, d.to_at));
-        let ends = input.model.springs.iter().zip(springs);
-        let ends = ends.chain(input.model.dashpots.iter().zip(dashpots));
-        let mut cells: Vec<[f64; 2]> = ends
-            .filter_map(|(link, (from_at, to_at))| {
-                let (a, b) = (from_at.unwrap_or(link.at), to_at.unwrap_or(link.at));
-                let mid = [0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1])];
-                let shown = in_view(view.to_screen(a)) || in_view(view.to_screen(b));
-                let cell = |x: f64| (view.scale * x / CROWD_CELL_PX).floor();
-                let c = [cell(mid[0]), cell(mid[1])];
-                (shown && c.iter().all(|v| v.is_finite())).then_some(c)
-            })
-            .collect();
-        let links = cells.len();
-        crate::sort::by_two_keys(&mut cells, |c| c[0], |c| c[1]);
-        cells.dedup();
-        if links as f64 > CROWDED * cells.len() as f64 {
+        if crowding(input) > CROWDED {
             Detail::Plain
         } else {
             Detail::Full
         }
     }
+}
+
+/// The links in view per cell of [`CROWD_CELL_PX`], on average over the cells that hold any
+/// (0 with no link in view): how closely their symbols crowd, whatever the view's size (a
+/// chain is a line: fitted into a wide view its links are as close as in a small one).
+/// Counted at rest, on cells fixed to the model (the view's scale, not its origin), so that
+/// neither the animation nor a pan changes it; only a zoom does.
+pub fn crowding(input: &SceneInput) -> f64 {
+    let [w, h] = input.size;
+    let view = input.view;
+    let in_view = |p: [f64; 2]| p[0] >= 0.0 && p[0] <= w && p[1] >= 0.0 && p[1] <= h;
+    let springs = input.file.springs.iter().map(|s| (s.from_at, s.to_at));
+    let dashpots = input.file.dashpots.iter().map(|d| (d.from_at, d.to_at));
+    let ends = input.model.springs.iter().zip(springs);
+    let ends = ends.chain(input.model.dashpots.iter().zip(dashpots));
+    let mut cells: Vec<[f64; 2]> = ends
+        .filter_map(|(link, (from_at, to_at))| {
+            let (a, b) = (from_at.unwrap_or(link.at), to_at.unwrap_or(link.at));
+            let mid = [0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1])];
+            let shown = in_view(view.to_screen(a)) || in_view(view.to_screen(b));
+            let cell = |x: f64| (view.scale * x / CROWD_CELL_PX).floor();
+            let c = [cell(mid[0]), cell(mid[1])];
+            (shown && c.iter().all(|v| v.is_finite())).then_some(c)
+        })
+        .collect();
+    let links = cells.len();
+    crate::sort::by_two_keys(&mut cells, |c| c[0], |c| c[1]);
+    cells.dedup();
+    links as f64 / cells.len().max(1) as f64
 }
 
 /// A spring (zig-zag) or dashpot (cylinder) between a coil's ends, or a bushing symbol; with
