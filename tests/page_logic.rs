@@ -1464,18 +1464,24 @@ fn labels_keep_clear_of_the_designed_dampers_mark() {
     }
 }
 
-/// The model view of `file` fitted into `size` as the page opens it, and its scene.
-fn fitted_scene(file: &ModelFile, size: [f64; 2]) -> (ViewTransform, scene::Scene, scene::Detail) {
+/// `f` of the model view of `file` fitted into `size` as the page opens it.
+fn fitted_with<R>(file: &ModelFile, size: [f64; 2], f: impl FnOnce(&SceneInput) -> R) -> R {
     let model = Model::check(file).unwrap();
     let probes = chart_probes(&model);
     let input = at_rest((file, &model, &probes), size, 12.8, WIDE);
     let view = scene::fit(&input, 20.0, 0.0);
-    let input = SceneInput {
+    f(&SceneInput {
         view: &view,
         ..input
-    };
-    let detail = scene::Detail::of(&input);
-    (view, scene::build(&input), detail)
+    })
+}
+
+/// The model view of `file` fitted into `size` as the page opens it, and its scene.
+fn fitted_scene(file: &ModelFile, size: [f64; 2]) -> (ViewTransform, scene::Scene, scene::Detail) {
+    fitted_with(file, size, |input| {
+        let detail = scene::Detail::of(input);
+        (*input.view, scene::build(input), detail)
+    })
 }
 
 /// The 500-body chain fitted into the lecture layout's model view (about 430 × 440 px) is
@@ -1490,12 +1496,15 @@ fn a_crowded_view_draws_links_plainly_and_every_other_in_full() {
     assert_eq!(detail, scene::Detail::Plain);
     // No hatching, no crosses: a bushing is a small square's outline, a coil a straight line.
     assert!(!plain.items.iter().any(|i| i.style == Style::Ground));
-    for (i, _) in chain.springs.iter().enumerate() {
-        let drawn: Vec<_> = plain
+    let drawn_for = |target: Target| -> Vec<&scene::Item> {
+        plain
             .items
             .iter()
-            .filter(|it| it.target == Some(Target::Spring(i)))
-            .collect();
+            .filter(|it| it.target == Some(target))
+            .collect()
+    };
+    for (i, _) in chain.springs.iter().enumerate() {
+        let drawn = drawn_for(Target::Spring(i));
         assert_eq!(drawn.len(), 1, "spring {i}");
         let Prim::Polyline(square) = &drawn[0].prim else {
             panic!("spring {i} is not a square's outline")
@@ -1506,11 +1515,7 @@ fn a_crowded_view_draws_links_plainly_and_every_other_in_full() {
         assert!((side - 6.0).abs() < 1e-9, "spring {i}: side {side}");
     }
     for (i, _) in chain.dashpots.iter().enumerate() {
-        let drawn: Vec<_> = plain
-            .items
-            .iter()
-            .filter(|it| it.target == Some(Target::Dashpot(i)))
-            .collect();
+        let drawn = drawn_for(Target::Dashpot(i));
         // The line and its piston's bar: told from a spring by its shape, not only its colour.
         assert!(
             matches!(&drawn[..], [it] if matches!(&it.prim, Prim::Segments(s) if s.len() == 2)),
@@ -1583,15 +1588,9 @@ fn a_crowded_view_draws_links_plainly_and_every_other_in_full() {
 #[wasm_bindgen_test(unsupported = test)]
 fn crowding_counts_links_per_occupied_cell() {
     let fitted = |file: &ModelFile, size: [f64; 2]| {
-        let model = Model::check(file).unwrap();
-        let probes = chart_probes(&model);
-        let input = at_rest((file, &model, &probes), size, 12.8, WIDE);
-        let view = scene::fit(&input, 20.0, 0.0);
-        let input = SceneInput {
-            view: &view,
-            ..input
-        };
-        (scene::crowding(&input), scene::Detail::of(&input))
+        fitted_with(file, size, |input| {
+            (scene::crowding(input), scene::Detail::of(input))
+        })
     };
     let lecture = [430.0, 440.0];
     for (bodies, size, expected) in [

@@ -124,14 +124,7 @@ mod tests {
     use crate::draw::scene::Style;
 
     fn item(prim: Prim, style: Style) -> Item {
-        Item {
-            prim,
-            style,
-            target: None,
-            selected: false,
-            handle: None,
-            weight: None,
-        }
+        Item::new(prim, style)
     }
 
     fn square(x: f64, y: f64, half: f64) -> Prim {
