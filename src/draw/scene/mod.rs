@@ -1,8 +1,10 @@
 //! The model view as plain geometry in screen space: a faint grid, bodies, springs (zig-zags),
 //! bushings, dashpots, ground hatching, loads, output points, labels, a scale bar, and the
 //! handles of the selected part; each item tagged with the model element (or handle) it draws.
-//! The canvas renderer only strokes and fills what is here, and hit-testing ([`hit`]) asks the
-//! same items, so what is clicked is what is seen.
+//! The canvas renderer only strokes and fills what is here (runs of alike shapes as one path,
+//! [`runs`]), and hit-testing ([`hit`]) asks the same items, so what is clicked is what is
+//! seen. Where the links crowd together ([`crowding`]) their symbols are drawn plainly
+//! ([`Detail`]).
 //!
 //! Bodies move rigidly with their displayed displacement `(u, v, θ)`: a point P of body j is
 //! drawn at `c + (u, v) + R(θ)(P − c)`; ground points stay.
