@@ -232,8 +232,7 @@ pub fn render(
     let mut start = 0;
     while start < items.len() {
         let item = &items[start];
-        // A label that the placement left out (no room) draws nothing.
-        if matches!(&item.prim, Prim::Text { text, .. } if text.is_empty()) {
+        if item.is_blank() {
             start += 1;
             continue;
         }
@@ -263,28 +262,17 @@ fn shape(item: &Item) -> Option<bool> {
     runs::shape(item, look(item.style).fill.is_some())
 }
 
-/// Draws a run of alike shapes ([`run_end`]) as one path: filled once if they are filled,
-/// then stroked once.
+/// Draws a run of alike shapes ([`run_end`]; one shape alone too) as one path: filled once
+/// if they are filled, then stroked once.
 fn draw_run(pen: &mut Pen, run: &[Item], legibility: Legibility) -> Result<(), JsValue> {
     let ctx = pen.ctx;
     let first = &run[0];
-    let l = look(first.style);
-    let width = l.width + first.extra_width();
-    pen.width(legibility.line * if first.selected { width + 1.5 } else { width });
+    let stroke = outline(pen, first, legibility);
     ctx.begin_path();
     for item in run {
         match &item.prim {
-            Prim::Polygon(points) | Prim::Polyline(points) => {
-                if let Some(p) = points.first() {
-                    ctx.move_to(p[0], p[1]);
-                    for p in &points[1..] {
-                        ctx.line_to(p[0], p[1]);
-                    }
-                    if matches!(item.prim, Prim::Polygon(_)) {
-                        ctx.close_path();
-                    }
-                }
-            }
+            Prim::Polygon(points) => trace(ctx, points, true),
+            Prim::Polyline(points) => trace(ctx, points, false),
             Prim::Segments(segments) => {
                 for [a, b] in segments {
                     ctx.move_to(a[0], a[1]);
@@ -300,32 +288,42 @@ fn draw_run(pen: &mut Pen, run: &[Item], legibility: Legibility) -> Result<(), J
         }
     }
     if shape(first) == Some(true)
-        && let Some(fill) = l.fill
+        && let Some(fill) = look(first.style).fill
     {
         pen.fill(fill);
         ctx.fill();
     }
-    if let Some(s) = if first.selected {
-        Some(SELECTED)
-    } else {
-        l.stroke
-    } {
+    if let Some(s) = stroke {
         pen.stroke(s);
         ctx.stroke();
     }
     Ok(())
 }
 
-fn path(ctx: &CanvasRenderingContext2d, points: &[[f64; 2]], closed: bool) {
-    ctx.begin_path();
+/// Sets the pen's width for `item` and gives its stroke colour: its style's, widened by a
+/// spring's strain-energy weight (the same width hit-testing uses), and the selection's
+/// colour and width when it is selected.
+fn outline(pen: &mut Pen, item: &Item, legibility: Legibility) -> Option<&'static str> {
+    let l = look(item.style);
+    let width = l.width + item.extra_width();
+    pen.width(legibility.line * if item.selected { width + 1.5 } else { width });
+    if item.selected {
+        Some(SELECTED)
+    } else {
+        l.stroke
+    }
+}
+
+/// Adds a line through `points` to the current path, closed if `closed`.
+fn trace(ctx: &CanvasRenderingContext2d, points: &[[f64; 2]], closed: bool) {
     if let Some(first) = points.first() {
         ctx.move_to(first[0], first[1]);
         for p in &points[1..] {
             ctx.line_to(p[0], p[1]);
         }
-    }
-    if closed {
-        ctx.close_path();
+        if closed {
+            ctx.close_path();
+        }
     }
 }
 
@@ -390,68 +388,15 @@ impl<'a> Pen<'a> {
     }
 }
 
+/// Draws one item: an arrow or a text here, a shape as a run of one ([`draw_run`]).
 fn draw_item(pen: &mut Pen, item: &Item, legibility: Legibility) -> Result<(), JsValue> {
     let ctx = pen.ctx;
     let l = look(item.style);
-    // A spring's strain-energy weight widens it (the same width hit-testing uses).
-    let width = l.width + item.extra_width();
-    pen.width(legibility.line * if item.selected { width + 1.5 } else { width });
-    let stroke = if item.selected {
-        Some(SELECTED)
-    } else {
-        l.stroke
-    };
     match &item.prim {
-        Prim::Polygon(points) => {
-            path(ctx, points, true);
-            if let Some(fill) = l.fill {
-                pen.fill(fill);
-                ctx.fill();
-            }
-            if let Some(s) = stroke {
-                pen.stroke(s);
-                ctx.stroke();
-            }
-        }
-        Prim::Polyline(points) => {
-            path(ctx, points, false);
-            if let Some(s) = stroke {
-                pen.stroke(s);
-                ctx.stroke();
-            }
-        }
-        Prim::Segments(segments) => {
-            ctx.begin_path();
-            for [a, b] in segments {
-                ctx.move_to(a[0], a[1]);
-                ctx.line_to(b[0], b[1]);
-            }
-            if let Some(s) = stroke {
-                pen.stroke(s);
-                ctx.stroke();
-            }
-        }
-        Prim::Circle { centre, radius } => {
-            ctx.begin_path();
-            ctx.arc(
-                centre[0],
-                centre[1],
-                radius.max(0.5),
-                0.0,
-                std::f64::consts::TAU,
-            )?;
-            if let Some(fill) = l.fill.filter(|_| item.style != Style::Load) {
-                pen.fill(fill);
-                ctx.fill();
-            }
-            if let Some(s) = stroke {
-                pen.stroke(s);
-                ctx.stroke();
-            }
-        }
         Prim::Arrow { from, to } => {
-            path(ctx, &[*from, *to], false);
-            let s = stroke.unwrap_or("#222");
+            let s = outline(pen, item, legibility).unwrap_or("#222");
+            ctx.begin_path();
+            trace(ctx, &[*from, *to], false);
             pen.stroke(s);
             ctx.stroke();
             let (dx, dy) = (to[0] - from[0], to[1] - from[1]);
@@ -460,7 +405,8 @@ fn draw_item(pen: &mut Pen, item: &Item, legibility: Legibility) -> Result<(), J
             let head = 9.0f64.min(0.6 * length);
             let base = [to[0] - ux * head, to[1] - uy * head];
             let wing = 0.45 * head;
-            path(
+            ctx.begin_path();
+            trace(
                 ctx,
                 &[
                     *to,
@@ -506,6 +452,9 @@ fn draw_item(pen: &mut Pen, item: &Item, legibility: Legibility) -> Result<(), J
                 l.fill.unwrap_or("#222")
             });
             ctx.fill_text(text, at[0], at[1])?;
+        }
+        Prim::Polygon(_) | Prim::Polyline(_) | Prim::Segments(_) | Prim::Circle { .. } => {
+            draw_run(pen, std::slice::from_ref(item), legibility)?;
         }
     }
     Ok(())

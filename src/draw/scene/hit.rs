@@ -50,6 +50,9 @@ fn inside(p: [f64; 2], polygon: &[[f64; 2]]) -> bool {
 
 /// Distance in px from `p` to an item's ink (0 inside a closed shape).
 fn distance(p: [f64; 2], item: &Item, scene: &Scene) -> f64 {
+    if item.is_blank() {
+        return f64::INFINITY;
+    }
     match &item.prim {
         Prim::Polygon(points) => {
             if inside(p, points) {
@@ -65,8 +68,6 @@ fn distance(p: [f64; 2], item: &Item, scene: &Scene) -> f64 {
             .fold(f64::INFINITY, f64::min),
         Prim::Circle { centre, radius } => (norm(sub(p, *centre)) - radius).max(0.0),
         Prim::Arrow { from, to } => segment_distance(p, *from, *to),
-        // A label left out for want of room is not drawn, so not hit.
-        Prim::Text { text, .. } if text.is_empty() => f64::INFINITY,
         Prim::Text { at, text, align } => {
             let r = text_box(
                 *at,

@@ -160,6 +160,12 @@ impl Item {
     pub fn extra_width(&self) -> f64 {
         self.weight.map_or(0.0, |w| WEIGHT_PX * w.clamp(0.0, 1.0))
     }
+
+    /// A label that placement left out for want of room ([`labels::place`] empties its
+    /// text): neither drawn nor hit.
+    pub fn is_blank(&self) -> bool {
+        matches!(&self.prim, Prim::Text { text, .. } if text.is_empty())
+    }
 }
 
 mod fit;
