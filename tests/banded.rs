@@ -80,7 +80,8 @@ fn chain(cells: &[Cell], rayleigh: (f64, f64), f_hz: (f64, f64)) -> String {
 fn auto(a: &Analysis, m: &Model, hz: &[f64], quantity: Quantity) -> (Response, usize) {
     let harmonic = Harmonic::new(&a.assembly, &a.modes, Method::Auto);
     let r = harmonic.sweep(&a.assembly.harmonic_forces(m), None, hz, quantity);
-    (r, harmonic.banded_frequencies())
+    let banded = r.banded_frequencies;
+    (r, banded)
 }
 
 /// The refined sweep's frequencies.

@@ -53,6 +53,7 @@ fn same(a: &Transfer, b: &Transfer) {
     if let (Some(ra), Some(rb)) = (ra, rb) {
         assert_eq!(ra.quantity, rb.quantity);
         assert_eq!(ra.method, rb.method);
+        assert_eq!(ra.banded_frequencies, rb.banded_frequencies);
         assert_eq!(bits(&ra.frequencies_hz), bits(&rb.frequencies_hz));
         assert_eq!(ra.values, rb.values);
     }
@@ -67,9 +68,18 @@ fn chains_with_and_without_dashpots_round_trip() {
         (12, true, Quantity::Acceleration),
     ] {
         let model = Model::check(&generated_chain(bodies, dashpots)).unwrap();
-        let t = analysed(&model, quantity);
+        let mut t = analysed(&model, quantity);
         assert_eq!(t.poles.as_ref().unwrap().coupled.is_empty(), !dashpots);
         same(&t, &decode(&encoded(&t)).unwrap());
+        // A chain this short is swept the modal way; the count of banded frequencies that a
+        // long one's sweep reports travels too.
+        let r = t.response.as_mut().unwrap();
+        assert_eq!(r.banded_frequencies, 0);
+        let half = r.frequencies_hz.len() / 2;
+        assert!(half > 0);
+        r.banded_frequencies = half;
+        let back = decode(&encoded(&t)).unwrap();
+        assert_eq!(back.response.unwrap().banded_frequencies, half);
     }
 }
 

@@ -234,9 +234,11 @@ pub struct Response {
     /// `values[output][frequency]`: the complex amplitude, or `None` at a resonance.
     pub values: Vec<Vec<Option<C64>>>,
     /// The route used: `Modal`, or `Direct` (the dense solve asked for, or the banded one
-    /// that `Auto` chose for some frequencies, the others then coming from the modal route;
-    /// [`Harmonic::banded_frequencies`] says how many were the band's).
+    /// that `Auto` chose for some frequencies, the others then coming from the modal route).
     pub method: Method,
+    /// How many of the frequencies the banded direct route solved (the others went the modal
+    /// way, or the dense direct one): what the tests hold the route's choice to.
+    pub banded_frequencies: usize,
 }
 
 /// A harmonic solver for one assembled system and its modes.
@@ -263,8 +265,6 @@ pub struct Harmonic<'a> {
     /// The half-bandwidth of `K − ω²M + iωC` where the banded route may solve it (see
     /// [`Harmonic::banded_route`]; found once, when a sweep first asks).
     band: std::cell::OnceCell<Option<usize>>,
-    /// How many frequencies the last sweep solved by the banded route.
-    banded_count: std::cell::Cell<usize>,
 }
 
 impl<'a> Harmonic<'a> {
@@ -304,7 +304,6 @@ impl<'a> Harmonic<'a> {
             dashpot_damping: std::cell::OnceCell::new(),
             auto,
             band: std::cell::OnceCell::new(),
-            banded_count: std::cell::Cell::new(0),
         }
     }
 
@@ -759,12 +758,6 @@ impl<'a> Harmonic<'a> {
         self.sweep_with(excitation, rows, frequencies_hz, quantity, true)
     }
 
-    /// How many frequencies the last sweep solved by the banded direct route (the others went
-    /// the modal way): what the tests hold the route's choice to.
-    pub fn banded_frequencies(&self) -> usize {
-        self.banded_count.get()
-    }
-
     /// [`Harmonic::sweep`], the banded route allowed or not (the frequencies it hands back are
     /// swept without it).
     fn sweep_with(
@@ -825,15 +818,14 @@ impl<'a> Harmonic<'a> {
                     method = rest.method;
                 }
             }
-            self.banded_count.set(nf - handed.len());
             return Response {
                 quantity,
                 frequencies_hz: frequencies_hz.to_vec(),
                 values,
                 method,
+                banded_frequencies: nf - handed.len(),
             };
         }
-        self.banded_count.set(0);
         if self.method == Method::Direct || self.dense {
             let mut values = vec![vec![None; nf]; m];
             for (col, &omega) in omegas.iter().enumerate() {
@@ -847,6 +839,7 @@ impl<'a> Harmonic<'a> {
                 frequencies_hz: frequencies_hz.to_vec(),
                 values,
                 method: self.method,
+                banded_frequencies: 0,
             };
         }
 
@@ -969,6 +962,7 @@ impl<'a> Harmonic<'a> {
             frequencies_hz: frequencies_hz.to_vec(),
             values,
             method: Method::Modal,
+            banded_frequencies: 0,
         }
     }
 

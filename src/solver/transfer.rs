@@ -73,6 +73,7 @@ pub fn encode(m: &Modes, poles: Option<&DampedPoles>, response: Option<&Response
                 Method::Modal => 1.0,
                 Method::Direct => 2.0,
             });
+            out.push(r.banded_frequencies as f64);
             out.push(r.frequencies_hz.len() as f64);
             out.extend_from_slice(&r.frequencies_hz);
             out.push(r.values.len() as f64);
@@ -161,6 +162,7 @@ pub fn decode(data: &[f64]) -> Option<Transfer> {
             2 => Method::Direct,
             _ => return None,
         };
+        let banded_frequencies = r.count()?;
         let nf = r.count()?;
         let frequencies_hz = r.many(nf)?.to_vec();
         let rows = r.count()?;
@@ -178,6 +180,7 @@ pub fn decode(data: &[f64]) -> Option<Transfer> {
             frequencies_hz,
             values,
             method,
+            banded_frequencies,
         })
     } else {
         None
