@@ -6,7 +6,11 @@ Reads the release build's wasm as the compiler links it (before wasm-bindgen and
 whose name section names every function; names are demangled by `c++filt -s rust` (binutils).
 wasm-opt then shrinks the code but changes little of its brotli size, so the parts' figures
 are a fair split of the served file's. Parts compressed alone sum to a few per cent more than
-the whole compressed at once (shared strings), which the total line shows.
+the whole compressed at once (shared strings), which the total line shows; the UI's share is
+therefore measured as what its functions add to the whole compressed at once. The data section
+is not split by who uses it: all of it (the page's words, the built-in models, tables) counts
+outside the UI, so the UI's share is a lower bound (a reviewer put its own data at about 18 KB
+brotli more).
 
 Usage: scripts/size_parts.py WASM [SERVED_WASM_BROTLI OTHER_FILES_BROTLI]
   WASM: target/wasm32-unknown-unknown/wasm-release/app.wasm, as a release build leaves it;
@@ -152,9 +156,9 @@ def main(path):
     ).stdout.split("\n")
     parts = defaultdict(bytearray)
     for body, raw, name in zip(bodies, mangled, demangled):
-        if raw.startswith("__wbindgen_describe"):
-            continue  # wasm-bindgen reads these and removes them
         name = re.sub(r"\[[0-9a-f]+\]", "", name)
+        if raw.startswith("__wbindgen_describe") or "wasm_bindgen::describe::" in name:
+            continue  # wasm-bindgen reads these and removes them
         parts[part_of(name)] += body
     data = bytearray()
     for sid, off, size in secs:
@@ -176,7 +180,10 @@ def main(path):
     for m in re.finditer(rb"[\x20-\x7e\n\x80-\xf4]{6,}|.", bytes(data), re.S):
         (text if len(m.group(0)) >= 6 else tables).extend(m.group(0))
     rows = sorted(((label, b) for label, b in parts.items()), key=lambda r: -len(r[1]))
-    rows += [("data: the page's words (strings)", text), ("data: tables, vtables, constants", tables)]
+    rows += [
+        ("data: text-like runs (words, built-in models, names)", text),
+        ("data: tables, vtables, constants", tables),
+    ]
     print(f"{'part of the wasm (raw: before wasm-opt)':58} {'raw':>9} {'brotli':>9}")
     sum_raw = sum_br = 0
     for label, b in rows:
@@ -187,7 +194,9 @@ def main(path):
     whole = brotli(b"".join(bytes(b) for _, b in rows))
     print(f"{'sum of the parts (each compressed alone)':58} {sum_raw:9d} {sum_br:9d}")
     print(f"{'the same bytes compressed at once':58} {sum_raw:9d} {whole:9d}")
-    share = brotli(parts[UI]) / sum_br
+    without = brotli(b"".join(bytes(b) for label, b in rows if label != UI))
+    share = 1 - without / whole
+    print(f"{'the same without the UI components':58} {sum_raw - len(parts[UI]):9d} {without:9d}")
     print(f"the UI components' share of the compressed wasm: {100 * share:.1f} %")
     if len(sys.argv) > 3:
         served, rest = int(sys.argv[2]), int(sys.argv[3])
