@@ -79,7 +79,8 @@ pub fn text_box(at: [f64; 2], text: &str, align: Align, px: f64, char_em: f64) -
     [left, at[1] - half, left + width, at[1] + half]
 }
 
-fn overlaps(a: &Rect, b: &Rect) -> bool {
+/// Whether two boxes share any area (touching edges do not).
+pub(super) fn overlaps(a: &Rect, b: &Rect) -> bool {
     a[0] < b[2] && b[0] < a[2] && a[1] < b[3] && b[1] < a[3]
 }
 

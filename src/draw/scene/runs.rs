@@ -3,6 +3,7 @@
 //! the canvas and a drawing operation that its compositor rasterises, and painting them one
 //! by one took most of an animation frame for the 500-body chain.
 
+use super::labels::{Rect, overlaps};
 use super::{Item, Prim, Style};
 
 /// The most filled shapes in one run: testing each against the run's others is quadratic,
@@ -40,7 +41,7 @@ pub fn run_end(items: &[Item], start: usize, shape: impl Fn(&Item) -> Option<boo
     let Some(filled) = shape(first).filter(|_| finite(&first.prim)) else {
         return start + 1;
     };
-    let mut boxes: Vec<[f64; 4]> = Vec::new();
+    let mut boxes: Vec<Rect> = Vec::new();
     if filled {
         match ink(&first.prim) {
             Some(b) => boxes.push(b),
@@ -62,7 +63,7 @@ pub fn run_end(items: &[Item], start: usize, shape: impl Fn(&Item) -> Option<boo
                 break;
             }
             let Some(b) = ink(&item.prim) else { break };
-            if boxes.iter().any(|a| overlap(a, &b)) {
+            if boxes.iter().any(|a| overlaps(a, &b)) {
                 break;
             }
             boxes.push(b);
@@ -84,14 +85,9 @@ fn finite(prim: &Prim) -> bool {
     }
 }
 
-/// Whether two boxes share any area (touching edges do not).
-fn overlap(a: &[f64; 4], b: &[f64; 4]) -> bool {
-    a[0] < b[2] && b[0] < a[2] && a[1] < b[3] && b[1] < a[3]
-}
-
 /// The box around a filled shape (px), its outline's width aside: `None` for what is not a
 /// filled shape, or has no finite points.
-pub fn ink(prim: &Prim) -> Option<[f64; 4]> {
+pub fn ink(prim: &Prim) -> Option<Rect> {
     let b = match prim {
         Prim::Polygon(points) => points.iter().fold(
             [
