@@ -75,13 +75,11 @@ fn chain(cells: &[Cell], rayleigh: (f64, f64), f_hz: (f64, f64)) -> String {
     )
 }
 
-/// `Method::Auto`'s response of every DOF at `hz`, and how many of those frequencies the
-/// banded route solved (the others it handed to the modal route).
-fn auto(a: &Analysis, m: &Model, hz: &[f64], quantity: Quantity) -> (Response, usize) {
+/// `Method::Auto`'s response of every DOF at `hz` (its `banded_frequencies` say how many of
+/// them the banded route solved; the others it handed to the modal route).
+fn auto(a: &Analysis, m: &Model, hz: &[f64], quantity: Quantity) -> Response {
     let harmonic = Harmonic::new(&a.assembly, &a.modes, Method::Auto);
-    let r = harmonic.sweep(&a.assembly.harmonic_forces(m), None, hz, quantity);
-    let banded = r.banded_frequencies;
-    (r, banded)
+    harmonic.sweep(&a.assembly.harmonic_forces(m), None, hz, quantity)
 }
 
 /// The refined sweep's frequencies.
@@ -137,7 +135,8 @@ fn uncoupled_oscillators_from_a_gram_to_a_thousand_tonnes_follow_their_closed_fo
     let m = model(&chain(&cells, (0.0, 0.0), (1.0, 200.0)));
     let a = Analysis::new(&m).unwrap();
     let hz = refined(&a, &m);
-    let (r, banded) = auto(&a, &m, &hz, Quantity::Displacement);
+    let r = auto(&a, &m, &hz, Quantity::Displacement);
+    let banded = r.banded_frequencies;
     assert_eq!(r.method, Method::Direct, "the banded route");
     assert!(hz.len() > 200, "the refined sweep");
     // Only the points on an undamped frequency (these modes have no Rayleigh damping) go modal.
@@ -184,7 +183,8 @@ fn a_linked_chain_with_a_dashpot_on_every_body_agrees_with_the_modal_and_dense_r
         let m = model(&text);
         let a = Analysis::new(&m).unwrap();
         let hz = refined(&a, &m);
-        let (banded, count) = auto(&a, &m, &hz, Quantity::Displacement);
+        let banded = auto(&a, &m, &hz, Quantity::Displacement);
+        let count = banded.banded_frequencies;
         assert_eq!(
             banded.method,
             Method::Direct,
@@ -210,7 +210,7 @@ fn a_linked_chain_with_a_dashpot_on_every_body_agrees_with_the_modal_and_dense_r
             );
         }
         // Velocity is the same solve times iω.
-        let (velocity, _) = auto(&a, &m, &hz, Quantity::Velocity);
+        let velocity = auto(&a, &m, &hz, Quantity::Velocity);
         let pairs = velocity.values[0].iter().zip(&banded.values[0]);
         for (f, (v, x)) in banded.frequencies_hz.iter().zip(pairs) {
             let (v, x) = (v.unwrap(), x.unwrap());
@@ -235,7 +235,8 @@ fn beside_a_stiff_joint_the_sweep_stays_modal() {
         let cells: Vec<Cell> = (0..n).map(|j| cell(j, joint)).collect();
         let m = model(&chain(&cells, (0.0, 0.0), (0.5, 20.0)));
         let a = Analysis::for_response(&m).unwrap();
-        let (r, banded) = auto(&a, &m, &[1.0, 5.0], Quantity::Displacement);
+        let r = auto(&a, &m, &[1.0, 5.0], Quantity::Displacement);
+        let banded = r.banded_frequencies;
         let expected = if joint { Method::Modal } else { Method::Direct };
         assert_eq!(r.method, expected, "joint {joint}");
         assert_eq!(banded, if joint { 0 } else { 2 }, "joint {joint}");
@@ -263,7 +264,8 @@ fn a_free_chain_is_swept_from_a_microhertz_and_agrees_with_the_modal_route() {
     let hz: Vec<f64> = (0..200)
         .map(|k| 1e-6 * 10f64.powf(k as f64 * 7.3 / 199.0))
         .collect();
-    let (banded, count) = auto(&a, &m, &hz, Quantity::Displacement);
+    let banded = auto(&a, &m, &hz, Quantity::Displacement);
+    let count = banded.banded_frequencies;
     assert_eq!(banded.method, Method::Direct);
     // Above RESOLVED ω²_max the band's, below it the modal route's.
     let top = a.modes.omega.last().unwrap();
@@ -324,7 +326,8 @@ fn undamped_modes_on_their_pole_are_resonances_as_on_the_modal_route() {
     let mut hz: Vec<f64> = (0..100).map(|k| 0.5 + 0.195 * k as f64).collect();
     hz.extend(&undamped);
     hz.sort_by(f64::total_cmp);
-    let (banded, count) = auto(&a, &m, &hz, Quantity::Displacement);
+    let banded = auto(&a, &m, &hz, Quantity::Displacement);
+    let count = banded.banded_frequencies;
     assert_eq!(banded.method, Method::Direct);
     // The undamped frequencies go modal, the others are the band's.
     assert_eq!(count, hz.len() - undamped.len());
@@ -366,7 +369,8 @@ fn a_long_chain_with_few_dashpots_agrees_with_the_woodbury_sweep() {
     let m = model(&chain(&cells, (0.2, 2e-4), (0.1, 15.0)));
     let a = Analysis::new(&m).unwrap();
     let hz = refined(&a, &m);
-    let (banded, count) = auto(&a, &m, &hz, Quantity::Displacement);
+    let banded = auto(&a, &m, &hz, Quantity::Displacement);
+    let count = banded.banded_frequencies;
     assert_eq!(banded.method, Method::Direct);
     assert_eq!(count, hz.len());
     let modal = a.response_at(&m, None, &hz, Quantity::Displacement, Method::Modal);
