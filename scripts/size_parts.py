@@ -132,7 +132,8 @@ def part_of(name):
     return next((label for label, crates in CRATES if crate in crates), RUNTIME)
 
 
-def main(path):
+def main(args):
+    path = args[0]
     wasm = open(path, "rb").read()
     secs = sections(wasm)
     imports = next((function_imports(wasm, off) for sid, off, _ in secs if sid == 2), 0)
@@ -198,12 +199,13 @@ def main(path):
     share = 1 - without / whole
     print(f"{'the same without the UI components':58} {sum_raw - len(parts[UI]):9d} {without:9d}")
     print(f"the UI components' share of the compressed wasm: {100 * share:.1f} %")
-    if len(sys.argv) > 3:
-        served, rest = int(sys.argv[2]), int(sys.argv[3])
+    if len(args) > 2:
+        served, rest = int(args[1]), int(args[2])
         print(
             f"the whole page without its UI components: {(served * (1 - share) + rest) / 1000:.1f} KB brotli "
             f"(the wasm {served * (1 - share) / 1000:.1f}, the other files {rest / 1000:.1f})"
         )
 
+
 if __name__ == "__main__":
-    main(sys.argv[1])
+    main(sys.argv[1:])
